@@ -1,0 +1,1 @@
+"""Impedance Cloning for LeRobot."""
