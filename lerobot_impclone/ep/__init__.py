@@ -1,0 +1,1 @@
+"""Equilibrium-point model and particle-filter estimator (NumPy/numba only)."""
