@@ -1,0 +1,145 @@
+"""Bilateral demonstrations (episode dicts from `lerobot_impclone.sim.record_demo`) → a LeRobot v3 dataset.
+
+Layout (DESIGN.md, Conventions), one frame per 2 ms control tick (500 Hz, no video):
+
+| key                   | shape | content                                                  | names                |
+|-----------------------|-------|----------------------------------------------------------|----------------------|
+| `observation.state`   | (24,) | follower `[θ (rad), ω (rad/s), τ̂ (Nm, RFOB)]`             | `TRAJECTORY_NAMES`   |
+| `action`              | (24,) | leader `[θ, ω, τ̂]` (τ̂ = the operator's torque as seen)   | `TRAJECTORY_NAMES`   |
+| `truth.k_h`           | (8,)  | operator stiffness K_h(t), Nm/rad                        | `j1.k_h` …           |
+| `truth.theta_h_eq`    | (8,)  | operator equilibrium point θ_h_eq(t), rad                | `j1.theta_h_eq` …    |
+| `truth.contact_force` | (1,)  | exact tool-board normal force, N                         | `contact_force`      |
+| `truth.phase`         | (1,)  | operator plan phase index (int64)                        | `phase`              |
+
+Ground truth stays under `truth.*`: `dataset_to_policy_features` ignores it, so no policy ever sees it.
+
+The simulation settings (board offset, seeds, gains, ...) are written to `meta/impclone_sim.json`. LeRobot ignores
+unknown files under `meta/` when loading and `push_to_hub` uploads the whole folder, so the file survives both;
+read it back with `load_sim_settings(dataset)`.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import uuid
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+from lerobot.datasets import LeRobotDataset
+from tqdm import tqdm
+
+from lerobot_impclone.constants import (
+    ACTION,
+    FPS,
+    OBS_STATE,
+    TRAJECTORY_NAMES,
+    TRUTH_FORCE,
+    TRUTH_K,
+    TRUTH_THETA_EQ,
+    names,
+)
+
+TRUTH_PHASE = "truth.phase"
+SIM_SETTINGS_FILE = "meta/impclone_sim.json"
+ROBOT_TYPE = "crane_x7_bilateral_sim"
+
+
+def _float_feature(columns: list[str]) -> dict:
+    return {"dtype": "float32", "shape": (len(columns),), "names": columns}
+
+
+DEMO_FEATURES: dict[str, dict] = {
+    OBS_STATE: _float_feature(TRAJECTORY_NAMES),
+    ACTION: _float_feature(TRAJECTORY_NAMES),
+    TRUTH_K: _float_feature(names("k_h")),
+    TRUTH_THETA_EQ: _float_feature(names("theta_h_eq")),
+    TRUTH_FORCE: _float_feature(["contact_force"]),
+    TRUTH_PHASE: {"dtype": "int64", "shape": (1,), "names": ["phase"]},
+}
+
+
+def episode_columns(ep: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """One `record_demo` episode dict → arrays keyed by dataset feature, each of shape (T, dim)."""
+    follower = np.concatenate([ep["follower_theta"], ep["follower_omega"], ep["follower_tau"]], axis=1)
+    leader = np.concatenate([ep["leader_theta"], ep["leader_omega"], ep["leader_tau"]], axis=1)
+    cols = {
+        OBS_STATE: follower.astype(np.float32),
+        ACTION: leader.astype(np.float32),
+        TRUTH_K: np.asarray(ep["truth_k"], dtype=np.float32),
+        TRUTH_THETA_EQ: np.asarray(ep["truth_theta_eq"], dtype=np.float32),
+        TRUTH_FORCE: np.asarray(ep["contact_force"], dtype=np.float32).reshape(-1, 1),
+        TRUTH_PHASE: np.asarray(ep["phase"], dtype=np.int64).reshape(-1, 1),
+    }
+    n_frames = {k: len(v) for k, v in cols.items()}
+    if len(set(n_frames.values())) != 1:
+        raise ValueError(f"episode arrays disagree on the number of frames: {n_frames}")
+    for key, col in cols.items():
+        if col.shape[1:] != DEMO_FEATURES[key]["shape"]:
+            raise ValueError(f"{key}: expected per-frame shape {DEMO_FEATURES[key]['shape']}, got {col.shape[1:]}")
+    return cols
+
+
+def write_demo_dataset(
+    episodes: Sequence[Mapping[str, np.ndarray]],
+    repo_id: str,
+    root: str | Path,
+    task: str = "wipe the board",
+    push_to_hub: bool = False,
+    sim_settings: Mapping | None = None,
+    overwrite: bool = False,
+) -> LeRobotDataset:
+    """Write demonstrations as a LeRobot v3 dataset at 500 Hz and return it loaded from `root`.
+
+    Args:
+        episodes: `record_demo` dicts (leader_/follower_ theta/omega/tau (T, 8), truth_k, truth_theta_eq (T, 8),
+            contact_force (T,), phase (T,)).
+        repo_id: dataset id, e.g. "local/wipe_demos" (any "owner/name" for a local-only dataset).
+        root: final dataset folder. The dataset is built in a sibling temporary folder and moved into place only
+            once complete, so an error never leaves a half-written dataset at `root`.
+        task: the natural-language task string stored with every frame.
+        push_to_hub: upload with LeRobot's own `LeRobotDataset.push_to_hub` after writing.
+        sim_settings: JSON-serialisable simulation settings (board_offset in m, seeds, gains, ...) saved as
+            `meta/impclone_sim.json`.
+        overwrite: replace an existing `root` (only after the new dataset is complete); otherwise raise.
+    """
+    root = Path(root)
+    if root.exists() and not overwrite:
+        raise FileExistsError(f"{root} already exists; pass overwrite=True (CLI: --overwrite) to replace it")
+    if not episodes:
+        raise ValueError("no episodes to write")
+    tmp_root = root.parent / f".{root.name}.tmp-{uuid.uuid4().hex[:8]}"
+    root.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        _build(episodes, repo_id, tmp_root, task, sim_settings or {})
+        if root.exists():
+            shutil.rmtree(root)
+        tmp_root.rename(root)
+    finally:
+        shutil.rmtree(tmp_root, ignore_errors=True)
+    dataset = LeRobotDataset(repo_id, root=root)
+    if push_to_hub:
+        dataset.push_to_hub()
+    return dataset
+
+
+def _build(episodes, repo_id: str, root: Path, task: str, sim_settings: Mapping) -> None:
+    dataset = LeRobotDataset.create(
+        repo_id, FPS, features=DEMO_FEATURES, root=root, robot_type=ROBOT_TYPE, use_videos=False
+    )
+    try:
+        for ep in tqdm(episodes, desc="writing episodes", unit="ep"):
+            cols = episode_columns(ep)
+            for t in range(len(cols[OBS_STATE])):
+                dataset.add_frame({**{key: col[t] for key, col in cols.items()}, "task": task})
+            dataset.save_episode()
+    finally:
+        dataset.finalize()
+    (root / SIM_SETTINGS_FILE).write_text(json.dumps(dict(sim_settings), indent=2, sort_keys=True))
+
+
+def load_sim_settings(dataset: LeRobotDataset) -> dict:
+    """The simulation settings saved beside a demonstration dataset ({} if it has none)."""
+    path = Path(dataset.root) / SIM_SETTINGS_FILE
+    return json.loads(path.read_text()) if path.exists() else {}
