@@ -1,1 +1,3 @@
 """Impedance Cloning for LeRobot."""
+
+from . import policies  # noqa: F401

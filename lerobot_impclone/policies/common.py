@@ -1,0 +1,201 @@
+"""What the learned bilateral policies (ILBiT, Mamba) share: the config base, the log-K processor step, the
+pre/post pipelines, and the masked next-action MSE.
+
+Both policies read the follower's `observation.state` = [θ(8), ω(8), τ̂(8)] and predict the leader's action one
+decision ahead, either the trajectory [θ, ω, τ̂] (24-D) or the EP action [θ_eq(8), K_eq(8)] (16-D).
+
+Log-K normalisation. K_eq is positive and spans decades (0.01-10 Nm/rad), so the networks see and emit log K:
+  preprocessor:  ... -> LogStiffnessProcessorStep (K -> log K) -> NormalizerProcessorStep (stats in log space)
+  postprocessor: UnnormalizerProcessorStep (stats in log space) -> LogStiffnessProcessorStep(inverse) (exp) -> cpu
+The dataset's stats describe the stored (linear) K, so `log_space_stats` maps them to log space: min, max and the
+quantiles exactly (log is monotone), mean and std by log-normal moment matching (σ² = log(1 + std²/mean²),
+μ = log mean − σ²/2). Any affine normalisation is exactly inverted by the same stats, so this only sets how well
+conditioned the targets are, never whether the round trip is exact. exp makes every executed K positive.
+"""
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import torch
+from lerobot.configs import NormalizationMode, PreTrainedConfig
+from lerobot.optim import AdamWConfig
+from lerobot.processor import (
+    PolicyAction,
+    PolicyProcessorPipeline,
+    ProcessorStep,
+    ProcessorStepRegistry,
+    TransitionKey,
+)
+from lerobot.processor.factory import make_default_policy_processor_steps, make_policy_processor_pipelines
+from lerobot.utils.constants import ACTION, OBS_STATE
+from torch import Tensor
+
+K_EQ_SUFFIX = ".k_eq"
+K_FLOOR = 1e-6  # Nm/rad: clamp before log; the estimator's own lower bound is 0.01 Nm/rad
+_ORDER_STATS = ("min", "max", "q01", "q10", "q50", "q90", "q99")
+
+
+def k_eq_indices(action_names: list[str]) -> list[int]:
+    """Positions of the stiffness entries (`*.k_eq`) in the action vector; empty for trajectory actions."""
+    return [i for i, name in enumerate(action_names) if name.endswith(K_EQ_SUFFIX)]
+
+
+@dataclass
+class BilateralPolicyConfig(PreTrainedConfig):
+    """Fields shared by the learned bilateral policies (not registered itself).
+
+    Args:
+        frame_stride: dataset frames (2 ms each) per policy decision. One env step is one decision, so set it to the
+            env's decision period / 2 ms. Default 5 = 10 ms = 100 Hz, ILBiT's own rate (Kobayashi et al. 2024);
+            the Impedance Cloning paper inferred every ~100 ms over UDP (`frame_stride=50`), a communication limit,
+            not the model's. Observation windows are strided by it and the target is the leader's action
+            `frame_stride` frames ahead (the command for the next decision).
+        log_k_indices: action entries that are stiffness K_eq (Nm/rad), learned as log K. None: filled from the
+            dataset's action names (`*.k_eq`) by `set_dataset_feature_metadata`; [] for trajectory actions.
+        optimizer_lr: AdamW learning rate (the paper: 1e-3).
+        optimizer_weight_decay: AdamW weight decay (PyTorch's AdamW default; the paper gives none).
+        optimizer_grad_clip_norm: gradient-norm clip applied by lerobot-train.
+        normalization_mapping: per feature type; MEAN_STD for the state and the (log-K) action.
+    """
+
+    frame_stride: int = 5
+    log_k_indices: list[int] | None = None
+    optimizer_lr: float = 1e-3
+    optimizer_weight_decay: float = 1e-2
+    optimizer_grad_clip_norm: float = 10.0
+    normalization_mapping: dict[str, NormalizationMode] = field(
+        default_factory=lambda: {
+            "VISUAL": NormalizationMode.IDENTITY,
+            "STATE": NormalizationMode.MEAN_STD,
+            "ENV": NormalizationMode.MEAN_STD,
+            "ACTION": NormalizationMode.MEAN_STD,
+        }
+    )
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.frame_stride < 1:
+            raise ValueError(f"frame_stride must be >= 1, got {self.frame_stride}")
+
+    def set_dataset_feature_metadata(self, features: dict[str, dict]) -> None:
+        """Called by `make_policy` with the dataset's features: finds the K_eq entries of the action."""
+        if self.log_k_indices is None:
+            self.log_k_indices = k_eq_indices(list(features[ACTION].get("names") or []))
+
+    def validate_features(self) -> None:
+        if self.robot_state_feature is None:
+            raise ValueError(f"{self.type} needs '{OBS_STATE}' (follower [θ, ω, τ̂]) as input")
+        if self.action_feature is None:
+            raise ValueError(f"{self.type} needs an '{ACTION}' output feature")
+        action_dim = self.action_feature.shape[0]
+        if any(not 0 <= i < action_dim for i in self.log_k_indices or []):
+            raise ValueError(f"log_k_indices {self.log_k_indices} out of range for a {action_dim}-D action")
+
+    def get_optimizer_preset(self) -> AdamWConfig:
+        return AdamWConfig(
+            lr=self.optimizer_lr,
+            weight_decay=self.optimizer_weight_decay,
+            grad_clip_norm=self.optimizer_grad_clip_norm,
+        )
+
+    def get_scheduler_preset(self) -> None:
+        return None
+
+    @property
+    def reward_delta_indices(self) -> None:
+        return None
+
+
+@ProcessorStepRegistry.register("impclone_log_stiffness")
+@dataclass
+class LogStiffnessProcessorStep(ProcessorStep):
+    """Maps the K_eq entries of the action to log K (or back with exp when `inverse`); the rest passes through.
+
+    Args:
+        k_indices: positions of K_eq (Nm/rad) in the last axis of the action.
+        inverse: False in the preprocessor (K -> log K), True in the postprocessor (log K -> K > 0).
+    """
+
+    k_indices: list[int] = field(default_factory=list)
+    inverse: bool = False
+
+    def __call__(self, transition: dict) -> dict:
+        action = transition.get(TransitionKey.ACTION)
+        if action is None or not self.k_indices:
+            return transition
+        action = action.clone()
+        k = action[..., self.k_indices]
+        action[..., self.k_indices] = k.exp() if self.inverse else k.clamp_min(K_FLOOR).log()
+        transition = transition.copy()
+        transition[TransitionKey.ACTION] = action
+        return transition
+
+    def get_config(self) -> dict[str, Any]:
+        return {"k_indices": list(self.k_indices), "inverse": self.inverse}
+
+    def transform_features(self, features):
+        return features
+
+
+def log_space_stats(stats: dict[str, Any], k_indices: list[int]) -> dict[str, Any]:
+    """Dataset stats of one feature with the `k_indices` entries mapped from K to log K (see the module doc)."""
+    out = {name: np.array(value, dtype=np.float64, copy=True) for name, value in stats.items()}
+    for name in _ORDER_STATS:
+        if name in out:
+            out[name][k_indices] = np.log(np.maximum(out[name][k_indices], K_FLOOR))
+    if "mean" in out and "std" in out:
+        mean = np.maximum(out["mean"][k_indices], K_FLOOR)
+        var_log = np.log1p((out["std"][k_indices] / mean) ** 2)
+        out["mean"][k_indices] = np.log(mean) - var_log / 2
+        out["std"][k_indices] = np.sqrt(var_log)
+    return {name: value.astype(np.float32) for name, value in out.items()}
+
+
+def make_bilateral_pre_post_processors(
+    config: BilateralPolicyConfig,
+    dataset_stats: dict[str, dict[str, Any]] | None = None,
+) -> tuple[PolicyProcessorPipeline[dict[str, Any], dict[str, Any]], PolicyProcessorPipeline[PolicyAction, PolicyAction]]:
+    """LeRobot's default pipelines (rename, batch, device, normalise / unnormalise, cpu) with log K around the
+    (un)normaliser when the action holds stiffness entries."""
+    k_indices = list(config.log_k_indices or [])
+    if dataset_stats is not None and k_indices and ACTION in dataset_stats:
+        dataset_stats = {**dataset_stats, ACTION: log_space_stats(dataset_stats[ACTION], k_indices)}
+    s = make_default_policy_processor_steps(config, dataset_stats)
+    if not k_indices:
+        return make_policy_processor_pipelines(
+            input_steps=[s.rename_observations, s.add_batch_dim, s.to_device, s.normalize],
+            output_steps=[s.unnormalize, s.to_cpu],
+        )
+    return make_policy_processor_pipelines(
+        input_steps=[
+            s.rename_observations,
+            s.add_batch_dim,
+            s.to_device,
+            LogStiffnessProcessorStep(k_indices=k_indices),
+            s.normalize,
+        ],
+        output_steps=[s.unnormalize, LogStiffnessProcessorStep(k_indices=k_indices, inverse=True), s.to_cpu],
+    )
+
+
+class NextActionRegressionMixin:
+    """`forward` and `get_optim_params` of a policy whose `self.model` maps a normalised observation window
+    (B, T_obs, 24) to predicted actions (B, T_act, A) aligned with `batch[ACTION]` (B, T_act, A)."""
+
+    def get_optim_params(self):
+        return self.parameters()
+
+    def forward(self, batch: dict[str, Tensor], reduction: str = "mean") -> tuple[Tensor, dict[str, float]]:
+        """Masked MSE (the paper's loss) over the non-padded action targets."""
+        err = (self.model(batch[OBS_STATE]) - batch[ACTION]).pow(2).mean(-1)  # (B, T_act)
+        valid = torch.ones_like(err) if "action_is_pad" not in batch else (~batch["action_is_pad"]).to(err.dtype)
+        per_sample = (err * valid).sum(-1) / valid.sum(-1).clamp_min(1.0)
+        loss = (err * valid).sum() / valid.sum().clamp_min(1.0)
+        return (per_sample if reduction == "none" else loss), {"mse": loss.item()}
+
+
+def strided_window(length: int, stride: int) -> list[int]:
+    """Frame offsets of a causal window of `length` samples ending at the current frame: [-(length-1)s, ..., 0]."""
+    return [stride * (i - length + 1) for i in range(length)]
+

@@ -1,0 +1,3 @@
+from .configuration_ilbit import ILBiTConfig
+
+__all__ = ["ILBiTConfig"]

@@ -1,0 +1,3 @@
+from .configuration_mamba_bilateral import MambaBilateralConfig
+
+__all__ = ["MambaBilateralConfig"]

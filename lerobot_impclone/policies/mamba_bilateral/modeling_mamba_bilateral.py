@@ -1,0 +1,155 @@
+"""Mamba policy for bilateral control: one selective-SSM block (Gu & Dao 2023) in pure PyTorch with a fixed A.
+
+Two forms of one computation:
+  * `forward` (training): the whole window at once, causal conv1d and a chunked parallel scan;
+  * `step` (inference): one decision, carrying the SSM state h (B, E, N) and the last d_conv − 1 conv inputs.
+Their outputs agree to float rounding (tests/test_policies.py checks it).
+"""
+
+import math
+
+import torch
+import torch.nn.functional as F
+from lerobot.policies.pretrained import PreTrainedPolicy
+from lerobot.utils.constants import OBS_STATE
+from torch import Tensor, nn
+
+from ..common import NextActionRegressionMixin
+from .configuration_mamba_bilateral import MambaBilateralConfig
+
+SCAN_CHUNK = 16  # steps per chunk of the parallel scan: bounds the (B, c, c, E, N) decay tensor
+
+
+def selective_scan(x: Tensor, dt: Tensor, a: Tensor, b: Tensor, c: Tensor, h0: Tensor | None = None):
+    """h_t = exp(Δ_t A) h_{t-1} + Δ_t B_t x_t,  y_t = C_t · h_t, over a window at once.
+
+    Inside a chunk h_t = exp(S_t) h_start + Σ_{s≤t} exp(S_t − S_s) Δ_s B_s x_s with S the cumulative Δ A; every
+    exponent is ≤ 0, so it is stable for any Δ. Chunks run in sequence, carrying h.
+
+    Args:
+        x, dt: (B, L, E) inputs and step sizes; a: (E, N) the (negative) diagonal of A; b, c: (B, L, N).
+        h0: (B, E, N) initial state or None (zeros).
+    Returns:
+        y (B, L, E) without the skip term, and the final state (B, E, N).
+    """
+    batch, length, inner = x.shape
+    h = x.new_zeros(batch, inner, a.shape[1]) if h0 is None else h0
+    ys = []
+    for start in range(0, length, SCAN_CHUNK):
+        sl = slice(start, start + SCAN_CHUNK)
+        d_a = dt[:, sl, :, None] * a  # (B, c, E, N)
+        d_bx = (dt[:, sl] * x[:, sl])[..., None] * b[:, sl, None, :]  # (B, c, E, N)
+        cum = d_a.cumsum(dim=1)
+        n = cum.shape[1]
+        causal = torch.ones(n, n, dtype=torch.bool, device=x.device).tril()[None, :, :, None, None]
+        decay = (cum[:, :, None] - cum[:, None, :]).masked_fill(~causal, float("-inf")).exp()  # (B, t, s, E, N)
+        states = torch.einsum("btsen,bsen->bten", decay, d_bx) + cum.exp() * h[:, None]
+        ys.append(torch.einsum("bten,btn->bte", states, c[:, sl]))
+        h = states[:, -1]
+    return torch.cat(ys, dim=1), h
+
+
+class MambaBlock(nn.Module):
+    """In-projection, causal depthwise conv, SiLU, input-dependent Δ, B, C, selective scan with fixed A, skip D,
+    SiLU gate, out-projection."""
+
+    def __init__(self, config: MambaBilateralConfig):
+        super().__init__()
+        inner = config.expand * config.d_model
+        self.d_state = config.d_state
+        self.dt_rank = math.ceil(config.d_model / 16)  # Gu & Dao's rank of the Δ projection
+        self.in_proj = nn.Linear(config.d_model, 2 * inner)
+        self.conv = nn.Conv1d(inner, inner, config.d_conv, groups=inner, padding=config.d_conv - 1)
+        self.x_proj = nn.Linear(inner, self.dt_rank + 2 * config.d_state, bias=False)
+        self.dt_proj = nn.Linear(self.dt_rank, inner)
+        dt = torch.exp(torch.rand(inner) * math.log(config.dt_max / config.dt_min) + math.log(config.dt_min))
+        with torch.no_grad():
+            self.dt_proj.bias.copy_(dt + torch.log(-torch.expm1(-dt)))  # softplus⁻¹(dt)
+        self.register_buffer("a", torch.tensor(config.a_diag).expand(inner, -1).clone())  # fixed, not learned
+        self.d_skip = nn.Parameter(torch.ones(inner))
+        self.out_proj = nn.Linear(inner, config.d_model)
+
+    def _selective_params(self, x: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        dt, b, c = self.x_proj(x).split([self.dt_rank, self.d_state, self.d_state], dim=-1)
+        return F.softplus(self.dt_proj(dt)), b, c
+
+    def forward(self, u: Tensor) -> Tensor:
+        """(B, L, d_model) -> (B, L, d_model) over the whole window."""
+        x, z = self.in_proj(u).chunk(2, dim=-1)
+        x = F.silu(self.conv(x.transpose(1, 2))[..., : u.shape[1]].transpose(1, 2))
+        dt, b, c = self._selective_params(x)
+        y, _ = selective_scan(x, dt, self.a, b, c)
+        return self.out_proj((y + self.d_skip * x) * F.silu(z))
+
+    def step(self, u: Tensor, state: tuple[Tensor, Tensor] | None) -> tuple[Tensor, tuple[Tensor, Tensor]]:
+        """(B, d_model) -> (B, d_model) for one step. state = (conv inputs (B, E, d_conv − 1), h (B, E, N))."""
+        x, z = self.in_proj(u).chunk(2, dim=-1)
+        if state is None:
+            conv_in = x.new_zeros(x.shape[0], x.shape[1], self.conv.kernel_size[0] - 1)
+            h = x.new_zeros(x.shape[0], x.shape[1], self.d_state)
+        else:
+            conv_in, h = state
+        window = torch.cat([conv_in, x[..., None]], dim=-1)  # (B, E, d_conv)
+        x = F.silu((window * self.conv.weight[:, 0]).sum(-1) + self.conv.bias)
+        dt, b, c = self._selective_params(x)
+        h = torch.exp(dt[..., None] * self.a) * h + (dt * x)[..., None] * b[:, None, :]
+        y = (h * c[:, None, :]).sum(-1)
+        return self.out_proj((y + self.d_skip * x) * F.silu(z)), (window[..., 1:], h)
+
+
+class MambaBilateralNet(nn.Module):
+    """Input layer -> pre-norm residual Mamba block -> dropout -> 3-layer output head (the docstring's reading)."""
+
+    def __init__(self, config: MambaBilateralConfig, state_dim: int, action_dim: int):
+        super().__init__()
+        self.input_proj = nn.Linear(state_dim, config.d_model)
+        self.norm = nn.LayerNorm(config.d_model)
+        self.block = MambaBlock(config)
+        self.dropout = nn.Dropout(config.dropout)
+        self.head = nn.Sequential(
+            nn.Linear(config.d_model, config.d_model),
+            nn.SiLU(),
+            nn.Linear(config.d_model, config.d_model),
+            nn.SiLU(),
+            nn.Linear(config.d_model, action_dim),
+        )
+
+    def forward(self, states: Tensor) -> Tensor:
+        """(B, L, state_dim) -> (B, L, action_dim)."""
+        u = self.input_proj(states)
+        return self.head(self.dropout(u + self.block(self.norm(u))))
+
+    def step(self, state: Tensor, memory: tuple[Tensor, Tensor] | None) -> tuple[Tensor, tuple[Tensor, Tensor]]:
+        """(B, state_dim) -> (B, action_dim), carrying the block's memory."""
+        u = self.input_proj(state)
+        mixed, memory = self.block.step(self.norm(u), memory)
+        return self.head(self.dropout(u + mixed)), memory
+
+
+class MambaBilateralPolicy(NextActionRegressionMixin, PreTrainedPolicy):
+    config_class = MambaBilateralConfig
+    name = "mamba_bilateral"
+
+    def __init__(self, config: MambaBilateralConfig, **kwargs):
+        super().__init__(config)
+        config.validate_features()
+        self.config = config
+        self.model = MambaBilateralNet(config, config.robot_state_feature.shape[0], config.action_feature.shape[0])
+        self.reset()
+
+    def reset(self) -> None:
+        """Clear the SSM state and conv buffer (start of an episode)."""
+        self._memory: tuple[Tensor, Tensor] | None = None
+
+    @torch.no_grad()
+    def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
+        """(B, L, A): the next action after every step of a window (B, L, 24), from a zero state."""
+        self.eval()
+        return self.model(batch[OBS_STATE])
+
+    @torch.no_grad()
+    def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
+        """(B, A) from one observation (B, 24), advancing the recurrent state by one decision."""
+        self.eval()
+        action, self._memory = self.model.step(batch[OBS_STATE], self._memory)
+        return action

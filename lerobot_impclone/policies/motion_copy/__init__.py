@@ -1,0 +1,3 @@
+from .configuration_motion_copy import MotionCopyConfig
+
+__all__ = ["MotionCopyConfig"]
