@@ -1,0 +1,264 @@
+"""LeRobot dataset of bilateral demonstrations -> EP dataset whose action is [θ_eq(8), K_eq(8)].
+
+The particle filter (`lerobot_impclone.ep.estimate_ep`) runs over every episode of the source dataset, reading the
+leader's joint angle θ (rad) and RFOB torque τ̂ (Nm) from named entries of source features (default: the
+demonstration action [θ(8), ω(8), τ̂(8)]). The output is a new LeRobot v3 dataset:
+
+- ``action``: [θ_eq (rad), K_eq (Nm/rad)] per DOF, names ``<joint>.theta_eq`` then ``<joint>.k_eq``;
+- ``ep.source_action``: the source's action, kept for analysis under a key LeRobot neither trains on nor feeds;
+- ``ep.k_std``, ``ep.theta_eq_std``: posterior standard deviations; ``ep.ess``: effective sample size 1/Σw²;
+- every other source feature unchanged; stats recomputed; ``meta/impclone_ep.json`` records the PF settings, seed and
+  source.
+
+The output is built in a temporary folder beside the destination and moved into place only when complete; the
+source dataset is only read.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import os
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from tqdm.auto import tqdm
+
+from lerobot_impclone.constants import ACTION, EP_ESS, EP_K_STD, EP_SOURCE_ACTION, EP_THETA_EQ_STD, names
+from lerobot_impclone.ep import PFConfig, estimate_ep
+
+META_FILE = "meta/impclone_ep.json"
+FPS_MISMATCH_POLICIES = ("error", "warn")
+
+log = logging.getLogger(__name__)
+
+
+class AnnotationError(ValueError):
+    """The source dataset cannot be annotated; the message names the episode, frame or feature at fault."""
+
+
+@dataclass(frozen=True)
+class SignalSpec:
+    """Where the leader's θ (rad) and τ̂ (Nm) live in the source: a feature key and the entry names within it."""
+
+    theta_feature: str = ACTION
+    tau_feature: str = ACTION
+    theta_names: tuple[str, ...] = tuple(names("pos"))
+    tau_names: tuple[str, ...] = tuple(names("tau"))
+
+    @property
+    def joints(self) -> list[str]:
+        """DOF names for the output features, taken from the θ entry names (`j1.pos` -> `j1`)."""
+        return [n.rsplit(".", 1)[0] for n in self.theta_names]
+
+
+def _column_indices(features: dict, key: str, entry_names: tuple[str, ...]) -> np.ndarray:
+    if key not in features:
+        raise AnnotationError(f"feature '{key}' is missing from the source dataset (has: {sorted(features)})")
+    available = features[key].get("names") or []
+    if isinstance(available, dict):  # some datasets store {"axes": [...]}
+        available = next(iter(available.values()))
+    missing = [n for n in entry_names if n not in available]
+    if missing:
+        raise AnnotationError(f"feature '{key}' has no entries named {missing} (it has {list(available)})")
+    return np.array([list(available).index(n) for n in entry_names])
+
+
+def _read_frames(root: Path) -> pd.DataFrame:
+    """All data rows of a v3 dataset in LeRobot's own file order (the order dataset_tools writes arrays in)."""
+    files = sorted((root / "data").glob("*/*.parquet"))
+    if not files:
+        raise AnnotationError(f"no data files under {root / 'data'}")
+    return pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
+
+
+def _episode_signals(frames: pd.DataFrame, features: dict, spec: SignalSpec, min_len: int):
+    """Per-episode θ and τ̂ arrays (T_e, D), validated; also the row positions of each episode in `frames`."""
+    if len(spec.theta_names) != len(spec.tau_names):
+        raise AnnotationError(
+            f"{len(spec.theta_names)} θ entries but {len(spec.tau_names)} τ entries: the DOF counts must match"
+        )
+    theta_idx = _column_indices(features, spec.theta_feature, spec.theta_names)
+    tau_idx = _column_indices(features, spec.tau_feature, spec.tau_names)
+    thetas, taus, rows, episode_ids = [], [], [], []
+    for ep, group in frames.groupby("episode_index", sort=True):
+        group = group.sort_values("frame_index")
+        theta = np.stack(group[spec.theta_feature].to_numpy())[:, theta_idx].astype(np.float64)
+        tau = np.stack(group[spec.tau_feature].to_numpy())[:, tau_idx].astype(np.float64)
+        if len(group) < min_len:
+            raise AnnotationError(
+                f"episode {ep} has {len(group)} frames, fewer than the resampling interval ({min_len})"
+            )
+        for what, arr, key, entry_names in (
+            ("θ", theta, spec.theta_feature, spec.theta_names),
+            ("τ", tau, spec.tau_feature, spec.tau_names),
+        ):
+            bad = ~np.isfinite(arr)
+            if bad.any():
+                t, d = np.argwhere(bad)[0]
+                frame = int(group["frame_index"].iloc[t])
+                raise AnnotationError(
+                    f"episode {ep}, frame {frame}: {what} '{key}' entry '{entry_names[d]}' is {arr[t, d]}"
+                    f" ({int(bad.sum())} non-finite values in this episode)"
+                )
+        thetas.append(theta)
+        taus.append(tau)
+        rows.append(group.index.to_numpy())
+        episode_ids.append(int(ep))
+    return thetas, taus, rows, episode_ids
+
+
+def _check_fps(fps: float, config: PFConfig, policy: str) -> None:
+    if policy not in FPS_MISMATCH_POLICIES:
+        raise ValueError(f"fps_mismatch must be one of {FPS_MISMATCH_POLICIES}, got {policy!r}")
+    if abs(fps * config.dt - 1.0) > 1e-6:
+        msg = (
+            f"dataset fps {fps} disagrees with the particle filter's Δt = {config.dt} s (1/Δt = {1 / config.dt:g}):"
+            " the PF noise levels are per step, tuned for 2 ms. Resample the dataset, or set PFConfig.dt = 1/fps and"
+            " retune sigma_theta/sigma_k, or pass fps_mismatch='warn' to run anyway."
+        )
+        if policy == "error":
+            raise AnnotationError(msg)
+        log.warning(msg)
+
+
+def _estimate(thetas, taus, config: PFConfig, seed: int, episode_ids: list[int], progress: bool):
+    """Run the PF episode by episode (progress bar); episode e draws from the streams keyed by (seed, e), so its
+    estimate equals `estimate_ep(theta_e, tau_e, config, seed, first_episode_index=e)`."""
+    out = []
+    for theta, tau, ep in tqdm(
+        list(zip(thetas, taus, episode_ids)), desc="EP particle filter", unit="episode", disable=not progress
+    ):
+        out.append(estimate_ep(theta, tau, config=config, seed=seed, first_episode_index=ep))
+    return out
+
+
+def _scatter(values: list[np.ndarray], rows: list[np.ndarray], n_rows: int) -> np.ndarray:
+    full = np.empty((n_rows, values[0].shape[1]), dtype=np.float32)
+    for v, r in zip(values, rows):
+        full[r] = v
+    return full
+
+
+def _feature(shape: int, entry_names: list[str]) -> dict:
+    return {"dtype": "float32", "shape": (shape,), "names": entry_names}
+
+
+def _move_into_place(built: Path, dst: Path, overwrite: bool) -> None:
+    if dst.exists():
+        if not overwrite:
+            raise FileExistsError(f"{dst} exists; pass overwrite=True (--overwrite) to replace it")
+        old = dst.with_name(f".{dst.name}.old-{os.getpid()}")
+        os.replace(dst, old)
+        os.replace(built, dst)
+        shutil.rmtree(old)
+    else:
+        os.replace(built, dst)
+
+
+def annotate_dataset(
+    src_repo_id: str,
+    dst_repo_id: str,
+    *,
+    src_root: str | Path | None = None,
+    dst_root: str | Path | None = None,
+    signals: SignalSpec = SignalSpec(),
+    config: PFConfig = PFConfig(),
+    seed: int = 0,
+    fps_mismatch: str = "error",
+    overwrite: bool = False,
+    push_to_hub: bool = False,
+    progress: bool = True,
+):
+    """Write the EP dataset of `src_repo_id` to `dst_root` (default: LeRobot's cache folder for `dst_repo_id`).
+
+    Returns the new `LeRobotDataset`. Raises `AnnotationError` naming the episode, frame or feature at fault for
+    bad input, and `FileExistsError` if the destination exists and `overwrite` is False.
+    """
+    from lerobot.datasets import LeRobotDataset
+    from lerobot.datasets.dataset_tools import modify_features, recompute_stats
+    from lerobot.utils.constants import HF_LEROBOT_HOME
+
+    src = LeRobotDataset(src_repo_id, root=src_root)
+    dst = Path(dst_root) if dst_root is not None else HF_LEROBOT_HOME / dst_repo_id
+    if dst.resolve() == Path(src.root).resolve():
+        raise AnnotationError("the destination is the source dataset; the source is never modified")
+    if dst.exists() and not overwrite:
+        raise FileExistsError(f"{dst} exists; pass overwrite=True (--overwrite) to replace it")
+    _check_fps(src.meta.fps, config, fps_mismatch)
+    if ACTION not in src.meta.features:
+        raise AnnotationError(f"the source dataset has no '{ACTION}' feature to replace")
+    for key in (EP_SOURCE_ACTION, EP_K_STD, EP_THETA_EQ_STD, EP_ESS):
+        if key in src.meta.features:
+            raise AnnotationError(f"the source already has '{key}': it looks like an EP dataset already")
+
+    frames = _read_frames(Path(src.root))
+    thetas, taus, rows, episode_ids = _episode_signals(frames, src.meta.features, signals, config.resample_interval)
+    estimates = _estimate(thetas, taus, config, seed, episode_ids, progress)
+
+    joints = signals.joints
+    n = len(frames)
+    action = np.concatenate(
+        [_scatter([e.theta_eq for e in estimates], rows, n), _scatter([e.k_eq for e in estimates], rows, n)], axis=1
+    )
+    source_action = src.meta.features[ACTION]
+    first_pass = {
+        EP_SOURCE_ACTION: (
+            np.stack(frames[ACTION].to_numpy()).astype(np.float32),
+            {**source_action, "dtype": "float32"},
+        ),
+        EP_K_STD: (_scatter([e.k_std for e in estimates], rows, n), _feature(len(joints), [f"{j}.k_std" for j in joints])),
+        EP_THETA_EQ_STD: (
+            _scatter([e.theta_eq_std for e in estimates], rows, n),
+            _feature(len(joints), [f"{j}.theta_eq_std" for j in joints]),
+        ),
+        EP_ESS: (_scatter([e.ess for e in estimates], rows, n), _feature(len(joints), [f"{j}.ess" for j in joints])),
+    }
+    action_feature = _feature(
+        2 * len(joints), [f"{j}.theta_eq" for j in joints] + [f"{j}.k_eq" for j in joints]
+    )
+
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    work = dst.with_name(f".{dst.name}.tmp-{os.getpid()}")
+    shutil.rmtree(work, ignore_errors=True)
+    try:
+        # LeRobot refuses to add a feature that exists, so: drop `action` (keeping it as ep.source_action), then add
+        # the new `action`. dataset_tools writes array values in the same file order as `_read_frames`.
+        stage = modify_features(
+            src, add_features=first_pass, remove_features=ACTION, output_dir=work / "stage", repo_id=dst_repo_id
+        )
+        built = modify_features(
+            stage, add_features={ACTION: (action, action_feature)}, output_dir=work / "out", repo_id=dst_repo_id
+        )
+        recompute_stats(built)
+        meta = {
+            "transform": "lerobot_impclone.ep_action",
+            "space": "joint",
+            "source": {"repo_id": src_repo_id, "root": str(src.root)},
+            "signals": dataclasses.asdict(signals),
+            "pf_config": dataclasses.asdict(config),
+            "seed": seed,
+            "episode_streams": "estimate_ep(..., seed=seed, first_episode_index=episode_index)",
+            "mean_ess": {j: float(np.mean([e.ess[:, d].mean() for e in estimates])) for d, j in enumerate(joints)},
+        }
+        (work / "out" / META_FILE).write_text(json.dumps(meta, indent=2))
+        _move_into_place(work / "out", dst, overwrite)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+    result = LeRobotDataset(dst_repo_id, root=dst)
+    if push_to_hub:
+        result.push_to_hub()
+    return result
+
+
+def load_annotation_meta(root: str | Path) -> dict:
+    """The PF settings, seed and source recorded by `annotate_dataset` in an EP dataset's `meta/impclone_ep.json`."""
+    path = Path(root) / META_FILE
+    if not path.exists():
+        raise FileNotFoundError(f"{path} not found: {root} is not an EP dataset written by annotate_dataset")
+    return json.loads(path.read_text())
