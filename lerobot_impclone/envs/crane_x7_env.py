@@ -35,6 +35,15 @@ TAU_BOUND = 11.0  # Nm, just above the XM540's 10.6 Nm stall torque
 K_EQ_MAX = 100.0  # Nm/rad, far above a human operator's joint stiffness seen through the leader
 
 
+def execute_tick(sim: BilateralSim, action_space: str, action: np.ndarray) -> None:
+    """Run one 2 ms control tick of `sim` under an "ep" (16,) or a "trajectory" (24,) action."""
+    n = N_JOINTS
+    if action_space == "ep":
+        sim.tick_ep(action[:n], action[n:])
+    else:
+        sim.tick_trajectory(action[:n], action[n : 2 * n], action[2 * n :])
+
+
 class ContactWindow:
     """Streaming contact statistics over one episode, in DESIGN.md's terms (threshold 0.5 N).
 
@@ -181,12 +190,8 @@ class CraneX7Env(gym.Env):
         action = np.asarray(action, dtype=np.float64)
         if action.shape != self.action_space.shape:
             raise ValueError(f"expected an action of shape {self.action_space.shape}, got {action.shape}")
-        n = N_JOINTS
         for _ in range(self.decision_period_ticks):
-            if self.action_mode == "ep":
-                self._sim.tick_ep(action[:n], action[n:])
-            else:
-                self._sim.tick_trajectory(action[:n], action[n : 2 * n], action[2 * n :])
+            execute_tick(self._sim, self.action_mode, action)
             self._contact.update(float(self._sim.contact_force()))
         info = self._info()
         reward = float(info["contact_force"] > CONTACT_THRESHOLD_N)
