@@ -3,11 +3,12 @@
 # Idempotent: a second run only checks that everything is there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! ldconfig -p | grep -q libEGL.so.1 || ! ldconfig -p | grep -q libOSMesa; then
+# EGL/OSMesa: MuJoCo offscreen rendering. FFmpeg libraries: torchcodec, which LeRobot imports for datasets.
+if ! ldconfig -p | grep -q libEGL.so.1 || ! ldconfig -p | grep -q libOSMesa || ! ldconfig -p | grep -q libavutil; then
   if [ "$(id -u)" = 0 ]; then
-    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libegl1 libgl1 libosmesa6 >/dev/null
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libegl1 libgl1 libosmesa6 ffmpeg >/dev/null
   else
-    echo "warning: libEGL/libOSMesa missing and not root; offscreen rendering may fail" >&2
+    echo "warning: libEGL/libOSMesa/FFmpeg missing and not root: install libegl1 libgl1 libosmesa6 ffmpeg" >&2
   fi
 fi
 PY_VERSION=$(cat .python-version)
