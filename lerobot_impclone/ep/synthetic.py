@@ -4,7 +4,12 @@ Each DOF of the leader is a mass with viscous joint friction, pushed by a virtua
 hypothesis, ``tau_h = K(t) (theta_eq(t) - theta) - D omega``, and (on the "wall" DOFs) by a stiff one-sided
 spring standing in for a contact the follower feels through the force channel:
 
-    J theta'' = tau_h - b omega + tau_wall,     tau_wall = -K_wall (theta - theta_wall) when theta > theta_wall.
+    J theta'' = tau_h - b omega + tau_env,
+    tau_env = -K_wall (theta - theta_wall) [when theta > theta_wall] + d(t).
+
+tau_env is the follower's environment reflected to the leader by the force channel: the wall, plus a smooth
+disturbance d(t) (surface friction, bumps). It moves theta relative to theta_eq, which is what makes
+(K, theta_eq) identifiable; without it a slowly moving operator keeps theta ~ theta_eq and tau ~ 0.
 
 The recorded torque is what an RFOB on the leader reports for the operator: ``tau_h`` plus white noise (the
 joint friction ``b omega`` is part of the RFOB's model, so it is not in the external torque). The operator's
@@ -12,7 +17,8 @@ damping ``D omega`` is in it, as it is on hardware, so the EP model is slightly 
 set ``operator_damping=0`` for an exactly EP-generated torque.
 
 Plans (per episode and DOF, from one seeded generator): ``K(t)`` log-smooth around a log-uniform level, clipped to
-[0.1, 10] Nm/rad; ``theta_eq(t)`` a sum of three sinusoids (0.2-1.5 Hz) around a random offset. On wall DOFs the
+[0.1, 10] Nm/rad; ``theta_eq(t)`` a sum of three sinusoids (0.05-0.5 Hz) around a random offset; d(t) a sum
+of three sinusoids (0.5-3 Hz). On wall DOFs the
 wall sits inside the ``theta_eq`` swing, so the operator presses past it for part of every cycle.
 
 NumPy only (no torch, LeRobot or numba), so demos and tests can use it alone.
@@ -58,14 +64,14 @@ def _stiffness_plan(rng: np.random.Generator, t: np.ndarray, shape: tuple[int, i
     return np.clip(level[:, None, :] * np.exp(log_mod), *K_RANGE)
 
 
-def _equilibrium_plan(rng: np.random.Generator, t: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
-    """theta_eq(t), (E, T, D) rad: random offset plus three sinusoids of 0.05-0.3 rad at 0.2-1.5 Hz."""
-    offset = rng.uniform(-0.5, 0.5, shape)
-    amp = rng.uniform(0.05, 0.3, shape + (3,))
-    freq = rng.uniform(0.2, 1.5, shape + (3,))
+def _sinusoids(rng: np.random.Generator, t: np.ndarray, shape: tuple[int, int], amp_max: float, f_lo: float,
+               f_hi: float) -> np.ndarray:
+    """(E, T, D): per (episode, DOF) a sum of three sinusoids, amplitudes U(amp_max/6, amp_max), freqs U(f_lo, f_hi) Hz."""
+    amp = rng.uniform(amp_max / 6, amp_max, shape + (3,))
+    freq = rng.uniform(f_lo, f_hi, shape + (3,))
     phase = rng.uniform(0.0, 2 * np.pi, shape + (3,))
     arg = 2 * np.pi * freq[:, None] * t[None, :, None, None] + phase[:, None]
-    return offset[:, None, :] + np.sum(amp[:, None] * np.sin(arg), axis=-1)
+    return np.sum(amp[:, None] * np.sin(arg), axis=-1)
 
 
 def make_synthetic_episodes(
@@ -79,6 +85,7 @@ def make_synthetic_episodes(
     joint_friction: float = 0.3,
     operator_damping: float = 0.02,
     wall_stiffness: float = 200.0,
+    disturbance: float = 0.3,
     theta_noise: float = 1e-4,
     tau_noise: float = 0.02,
     omega_noise: float = 1e-3,
@@ -88,7 +95,8 @@ def make_synthetic_episodes(
 
     wall_dofs: DOFs pressing a wall; default every third DOF starting at 1 (J2, J5, J8 for 8 DOF). Pass () for none.
     inertia: leader inertia J, kg m^2. joint_friction: leader viscous friction b, Nm s/rad (RFOB-compensated).
-    operator_damping: D, Nm s/rad. wall_stiffness: Nm/rad. Noise stds: theta rad, tau Nm, omega rad/s.
+    operator_damping: D, Nm s/rad. wall_stiffness: Nm/rad. disturbance: largest amplitude of each of d(t)'s three
+    sinusoids, Nm (0 for none). Noise stds: theta rad, tau Nm, omega rad/s.
     substeps: semi-implicit Euler substeps per sample (the plans are held within a sample).
     """
     if wall_dofs is None:
@@ -100,7 +108,8 @@ def make_synthetic_episodes(
     shape = (n_episodes, n_dof)
     t = np.arange(n_steps) * dt
     k_true = _stiffness_plan(rng, t, shape)
-    theta_eq = _equilibrium_plan(rng, t, shape)
+    theta_eq = rng.uniform(-0.5, 0.5, shape)[:, None, :] + _sinusoids(rng, t, shape, 0.3, 0.05, 0.5)
+    tau_dist = _sinusoids(rng, t, shape, disturbance, 0.5, 3.0)
 
     has_wall = np.zeros(n_dof, dtype=bool)
     has_wall[list(wall_dofs)] = True
@@ -118,8 +127,8 @@ def make_synthetic_episodes(
         out_tau[:, step] = k * (eq - theta) - operator_damping * omega
         for _ in range(substeps):
             tau_h = k * (eq - theta) - operator_damping * omega
-            tau_wall = -wall_stiffness * np.maximum(theta - theta_wall, 0.0)
-            omega = omega + h * (tau_h - joint_friction * omega + tau_wall) / inertia
+            tau_env = tau_dist[:, step] - wall_stiffness * np.maximum(theta - theta_wall, 0.0)
+            omega = omega + h * (tau_h - joint_friction * omega + tau_env) / inertia
             theta = theta + h * omega
 
     in_contact = out_theta > theta_wall[:, None, :]
