@@ -1,0 +1,129 @@
+"""A virtual operator that obeys the equilibrium-point (EP) hypothesis, with a plan for wiping a whiteboard.
+
+The operator's hand on the leader applies, per joint (J1..J7, gripper),
+
+    tau_h = K_h(t) (theta_h_eq(t) - theta_l) - D_h omega_l,        D_h = MU K_h   (the lambda-model's damping)
+
+Both K_h(t) and theta_h_eq(t) are known, so every estimate of them can be scored against the truth.
+
+Wiping plan (fractions of `duration`, the paper's demos last ~15 s): reach from home to 5 cm above the board
+(phase 0, 15 %), descend and press with theta_h_eq at PRESS_DEPTH below the board surface (10 %), wipe back and
+forth three times at a steady cycle by sweeping J1's equilibrium sinusoidally while J2/J4/J6 keep pressing (60 %;
+phase 1 covers descend + wipe), lift back to 5 cm above the board (phase 2, 15 %). Equilibrium poses come from the
+damped-least-squares IK of the cleaner face with the tool pointing down. The gripper's equilibrium is closed past
+the handle, so it squeezes the handle throughout.
+
+Stiffness choices (Nm/rad; the leader is light and DOB-compensated, so the hand only has to hold it lightly; the
+particle filter's settings, sigma_K 0.02 Nm/rad per step and K >= 0.01, point to K of order 0.1-10 Nm/rad):
+
+    joint          J1   J2   J3   J4   J5   J6   J7   gripper
+    K_move         2.0  3.0  1.0  2.0  0.5  0.8  0.3  0.3      reach and lift
+    K_press        2.5  4.0  1.0  3.0  0.5  1.0  0.3  0.3      descend and wipe (the operator stiffens to press)
+
+Shoulder and elbow (J2, J4) are stiffest, as in human arms; the wrist roll/yaw joints are loosest. With
+PRESS_DEPTH = 6 cm the cleaner presses the board with ~4-5 N (the paper's operator pressed 4-5 N; its Cartesian EP
+lost contact beyond -6 cm, which puts the equilibrium about 6 cm past the surface). MU = 0.2 s gives the pair a
+damping ratio of about 0.4-0.7 per joint. Transitions in K_h are smoothed over 0.3 s.
+
+Trial-to-trial variation (from the seed): press depth x U(0.85, 1.15), K_h x lognormal(0, 0.1) per joint, wipe
+amplitude x U(0.9, 1.1), cycle period x U(0.95, 1.05). Tremor: a physiological 8-12 Hz tremor (two sinusoids,
+amplitude ~1.5 mrad each) and a slow 0.2-0.5 Hz drift (amplitude ~5 mrad) added to theta_h_eq on every joint.
+"""
+
+import numpy as np
+
+from lerobot_impclone.constants import N_JOINTS
+from lerobot_impclone.sim.kinematics import solve_ik, tool_down_rotation
+from lerobot_impclone.sim.scene import BOARD_HEIGHT, BOARD_X, CLEANER_FACE, home_pose
+
+K_MOVE = np.array([2.0, 3.0, 1.0, 2.0, 0.5, 0.8, 0.3, 0.3])  # Nm/rad
+K_PRESS = np.array([2.5, 4.0, 1.0, 3.0, 0.5, 1.0, 0.3, 0.3])  # Nm/rad
+MU = 0.2  # s, D_h = MU K_h
+PRESS_DEPTH = 0.06  # m, equilibrium of the cleaner face below the board surface
+HOVER = 0.05  # m, approach height above the board
+WIPE_AMPLITUDE = 0.25  # rad, J1 sweep amplitude (~7.5 cm at the board)
+GRIPPER_CLOSED = 0.05  # rad, gripper equilibrium (the handle stops the fingers at ~0.3 rad)
+PHASES = (0.15, 0.10, 0.60, 0.15)  # reach, descend, wipe, lift (fractions of duration)
+N_STROKES = 3  # back-and-forth cycles
+K_BLEND = 0.3  # s, smoothing of K_h transitions
+REACH, WIPE, LIFT = 0, 1, 2  # phase labels
+
+
+def hand_torque(k_h: np.ndarray, theta_eq: np.ndarray, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """tau_h = K_h (theta_eq - theta) - MU K_h omega, (8,) Nm, from K_h Nm/rad, theta_eq and theta rad, omega rad/s."""
+    return k_h * (theta_eq - theta - MU * omega)
+
+
+def _min_jerk(s: float) -> float:
+    s = min(max(s, 0.0), 1.0)
+    return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+
+
+class WipeOperator:
+    """The EP operator's wiping plan and hand torque.
+
+    seed: trial variation and tremor. duration: episode length, s. board_offset: the board height the operator
+    sees, m (demonstrations are recorded at 0). theta_start: the leader pose at t = 0, (8,) rad (the sim's home).
+    """
+
+    def __init__(self, seed: int = 0, duration: float = 15.0, board_offset: float = 0.0,
+                 theta_start: np.ndarray | None = None):
+        rng = np.random.default_rng(seed)
+        self.duration = float(duration)
+        self.depth = PRESS_DEPTH * rng.uniform(0.85, 1.15)
+        self.k_scale = np.exp(rng.normal(0.0, 0.1, N_JOINTS))
+        self.amplitude = WIPE_AMPLITUDE * rng.uniform(0.9, 1.1)
+        bounds = np.cumsum((0.0,) + PHASES) * self.duration
+        self.t_descend, self.t_wipe, self.t_lift, self.t_end = bounds[1:]
+        self.cycle = (self.t_lift - self.t_wipe) / N_STROKES * rng.uniform(0.95, 1.05)
+        self.tremor_freq = rng.uniform(8.0, 12.0, (2, N_JOINTS))
+        self.tremor_amp = 0.0015 * rng.uniform(0.5, 1.5, (2, N_JOINTS))
+        self.drift_freq = rng.uniform(0.2, 0.5, N_JOINTS)
+        self.drift_amp = 0.005 * rng.uniform(0.5, 1.5, N_JOINTS)
+        self.phases = rng.uniform(0.0, 2 * np.pi, (3, N_JOINTS))
+
+        self.theta_start = home_pose() if theta_start is None else np.asarray(theta_start, float)
+        surface = BOARD_HEIGHT + board_offset
+        self.theta_hover = self._pose(surface + HOVER)
+        self.theta_press = self._pose(surface - self.depth)
+
+    def _pose(self, face_z: float) -> np.ndarray:
+        arm = solve_ik(np.array([BOARD_X, 0.0, face_z]), tool_down_rotation(0.0), self.theta_start[:7],
+                       tool_offset=CLEANER_FACE)
+        return np.append(arm, GRIPPER_CLOSED)
+
+    def phase(self, t: float) -> int:
+        """Phase label at time t s: 0 reach, 1 press/wipe (descend included), 2 lift."""
+        return REACH if t < self.t_descend else WIPE if t < self.t_lift else LIFT
+
+    def plan(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(K_h (8,) Nm/rad, theta_h_eq (8,) rad) at time t s, tremor included."""
+        press = _min_jerk((t - self.t_descend + K_BLEND / 2) / K_BLEND) - _min_jerk((t - self.t_lift + K_BLEND / 2) / K_BLEND)
+        k_h = self.k_scale * (K_MOVE + press * (K_PRESS - K_MOVE))
+        if t < self.t_descend:
+            theta = self._blend(self.theta_start, self.theta_hover, t / self.t_descend)
+        elif t < self.t_wipe:
+            theta = self._blend(self.theta_hover, self.theta_press, (t - self.t_descend) / (self.t_wipe - self.t_descend))
+        elif t < self.t_lift:
+            theta = self.theta_press.copy()
+            tw = t - self.t_wipe
+            ramp = _min_jerk(tw / (0.25 * self.cycle)) * _min_jerk((self.t_lift - t) / (0.25 * self.cycle))
+            theta[0] += ramp * self.amplitude * np.sin(2 * np.pi * tw / self.cycle)
+        else:
+            theta = self._blend(self.theta_press, self.theta_hover, (t - self.t_lift) / (self.t_end - self.t_lift))
+        theta += self._tremor(t)
+        return k_h, theta
+
+    def torque(self, t: float, theta_l: np.ndarray, omega_l: np.ndarray) -> np.ndarray:
+        """Hand torque tau_h (8,) Nm on the leader at angles theta_l (8,) rad and velocities omega_l (8,) rad/s."""
+        return hand_torque(*self.plan(t), theta_l, omega_l)
+
+    def _tremor(self, t: float) -> np.ndarray:
+        w = 2 * np.pi * t
+        return (self.tremor_amp[0] * np.sin(w * self.tremor_freq[0] + self.phases[0])
+                + self.tremor_amp[1] * np.sin(w * self.tremor_freq[1] + self.phases[1])
+                + self.drift_amp * np.sin(w * self.drift_freq + self.phases[2]))
+
+    @staticmethod
+    def _blend(a: np.ndarray, b: np.ndarray, s: float) -> np.ndarray:
+        return a + _min_jerk(s) * (b - a)
