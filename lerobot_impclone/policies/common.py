@@ -140,16 +140,23 @@ class LogStiffnessProcessorStep(ProcessorStep):
 
 def log_space_stats(stats: dict[str, Any], k_indices: list[int]) -> dict[str, Any]:
     """Dataset stats of one feature with the `k_indices` entries mapped from K to log K (see the module doc)."""
-    out = {name: np.array(value, dtype=np.float64, copy=True) for name, value in stats.items()}
+    out = dict(stats)
     for name in _ORDER_STATS:
         if name in out:
-            out[name][k_indices] = np.log(np.maximum(out[name][k_indices], K_FLOOR))
+            out[name] = _with_entries(out[name], k_indices, lambda v: np.log(np.maximum(v, K_FLOOR)))
     if "mean" in out and "std" in out:
-        mean = np.maximum(out["mean"][k_indices], K_FLOOR)
-        var_log = np.log1p((out["std"][k_indices] / mean) ** 2)
-        out["mean"][k_indices] = np.log(mean) - var_log / 2
-        out["std"][k_indices] = np.sqrt(var_log)
-    return {name: value.astype(np.float32) for name, value in out.items()}
+        mean = np.maximum(np.asarray(stats["mean"], dtype=np.float64)[k_indices], K_FLOOR)
+        var_log = np.log1p((np.asarray(stats["std"], dtype=np.float64)[k_indices] / mean) ** 2)
+        out["mean"] = _with_entries(stats["mean"], k_indices, lambda _: np.log(mean) - var_log / 2)
+        out["std"] = _with_entries(stats["std"], k_indices, lambda _: np.sqrt(var_log))
+    return out
+
+
+def _with_entries(value: Any, indices: list[int], fn) -> np.ndarray:
+    """A copy of the stat `value` (array-like, dtype kept) with `value[indices]` replaced by `fn(value[indices])`."""
+    array = np.array(value, copy=True)
+    array[indices] = fn(array[indices].astype(np.float64))
+    return array
 
 
 def make_bilateral_pre_post_processors(

@@ -1,7 +1,7 @@
 """Mamba policy for bilateral control: one selective-SSM block (Gu & Dao 2023) in pure PyTorch with a fixed A.
 
 Two forms of one computation:
-  * `forward` (training): the whole window at once, causal conv1d and a chunked parallel scan;
+  * `forward` (training): the whole window at once, causal conv1d and a chunked parallel scan (cumulative sums);
   * `step` (inference): one decision, carrying the SSM state h (B, E, N) and the last d_conv − 1 conv inputs.
 Their outputs agree to float rounding (tests/test_policies.py checks it).
 """
@@ -17,36 +17,33 @@ from torch import Tensor, nn
 from ..common import NextActionRegressionMixin
 from .configuration_mamba_bilateral import MambaBilateralConfig
 
-SCAN_CHUNK = 16  # steps per chunk of the parallel scan: bounds the (B, c, c, E, N) decay tensor
+DT_LIMIT = 10.0  # decisions: upper clamp on Δ, which bounds the scan's exponents below
+MAX_LOG_GROWTH = 40.0  # largest exponent the parallel scan forms (e^40 ≈ 2e17, far from float32's 3e38)
 
 
-def selective_scan(x: Tensor, dt: Tensor, a: Tensor, b: Tensor, c: Tensor, h0: Tensor | None = None):
-    """h_t = exp(Δ_t A) h_{t-1} + Δ_t B_t x_t,  y_t = C_t · h_t, over a window at once.
+def selective_scan(x: Tensor, dt: Tensor, a: Tensor, b: Tensor, c: Tensor) -> Tensor:
+    """y_t = C_t · h_t with h_t = exp(Δ_t A) h_{t-1} + Δ_t B_t x_t, h_{-1} = 0, over a window at once.
 
-    Inside a chunk h_t = exp(S_t) h_start + Σ_{s≤t} exp(S_t − S_s) Δ_s B_s x_s with S the cumulative Δ A; every
-    exponent is ≤ 0, so it is stable for any Δ. Chunks run in sequence, carrying h.
+    Within a chunk, with S_t the cumulative sum of Δ A from the chunk's start,
+    h_t = exp(S_t) (h_start + Σ_{s≤t} exp(−S_s) Δ_s B_s x_s): two cumulative sums instead of a loop over time.
+    Chunks are short enough that −S ≤ MAX_LOG_GROWTH (Δ ≤ DT_LIMIT), and run in sequence carrying h.
 
     Args:
         x, dt: (B, L, E) inputs and step sizes; a: (E, N) the (negative) diagonal of A; b, c: (B, L, N).
-        h0: (B, E, N) initial state or None (zeros).
     Returns:
-        y (B, L, E) without the skip term, and the final state (B, E, N).
+        y (B, L, E), without the skip term.
     """
-    batch, length, inner = x.shape
-    h = x.new_zeros(batch, inner, a.shape[1]) if h0 is None else h0
+    chunk = max(1, int(MAX_LOG_GROWTH // (DT_LIMIT * float(a.abs().max()))))
+    h = x.new_zeros(x.shape[0], x.shape[2], a.shape[1])
     ys = []
-    for start in range(0, length, SCAN_CHUNK):
-        sl = slice(start, start + SCAN_CHUNK)
-        d_a = dt[:, sl, :, None] * a  # (B, c, E, N)
-        d_bx = (dt[:, sl] * x[:, sl])[..., None] * b[:, sl, None, :]  # (B, c, E, N)
-        cum = d_a.cumsum(dim=1)
-        n = cum.shape[1]
-        causal = torch.ones(n, n, dtype=torch.bool, device=x.device).tril()[None, :, :, None, None]
-        decay = (cum[:, :, None] - cum[:, None, :]).masked_fill(~causal, float("-inf")).exp()  # (B, t, s, E, N)
-        states = torch.einsum("btsen,bsen->bten", decay, d_bx) + cum.exp() * h[:, None]
+    for start in range(0, x.shape[1], chunk):
+        sl = slice(start, start + chunk)
+        log_decay = (dt[:, sl, :, None] * a).cumsum(dim=1)  # S_t, (B, c, E, N), ≤ 0
+        inputs = (dt[:, sl] * x[:, sl])[..., None] * b[:, sl, None, :]  # Δ_s B_s x_s, (B, c, E, N)
+        states = log_decay.exp() * (h[:, None] + ((-log_decay).exp() * inputs).cumsum(dim=1))
         ys.append(torch.einsum("bten,btn->bte", states, c[:, sl]))
         h = states[:, -1]
-    return torch.cat(ys, dim=1), h
+    return torch.cat(ys, dim=1)
 
 
 class MambaBlock(nn.Module):
@@ -71,14 +68,14 @@ class MambaBlock(nn.Module):
 
     def _selective_params(self, x: Tensor) -> tuple[Tensor, Tensor, Tensor]:
         dt, b, c = self.x_proj(x).split([self.dt_rank, self.d_state, self.d_state], dim=-1)
-        return F.softplus(self.dt_proj(dt)), b, c
+        return F.softplus(self.dt_proj(dt)).clamp_max(DT_LIMIT), b, c
 
     def forward(self, u: Tensor) -> Tensor:
         """(B, L, d_model) -> (B, L, d_model) over the whole window."""
         x, z = self.in_proj(u).chunk(2, dim=-1)
         x = F.silu(self.conv(x.transpose(1, 2))[..., : u.shape[1]].transpose(1, 2))
         dt, b, c = self._selective_params(x)
-        y, _ = selective_scan(x, dt, self.a, b, c)
+        y = selective_scan(x, dt, self.a, b, c)
         return self.out_proj((y + self.d_skip * x) * F.silu(z))
 
     def step(self, u: Tensor, state: tuple[Tensor, Tensor] | None) -> tuple[Tensor, tuple[Tensor, Tensor]]:

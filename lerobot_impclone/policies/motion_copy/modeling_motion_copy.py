@@ -1,5 +1,6 @@
 """Motion Copy policy: no parameters, a replay buffer and a step counter."""
 
+import numpy as np
 import torch
 from lerobot.datasets import LeRobotDataset
 from lerobot.policies.pretrained import PreTrainedPolicy
@@ -12,8 +13,9 @@ from .configuration_motion_copy import MotionCopyConfig
 def load_replay(config: MotionCopyConfig) -> Tensor:
     """(replay_length, A): the episode's action at frames stride, 2·stride, ... (the last frame if it is shorter)."""
     dataset = LeRobotDataset(config.dataset_repo_id, root=config.dataset_root, episodes=[config.episode_index])
-    frames = dataset.hf_dataset.with_format("torch")
-    episode = frames[ACTION][frames["episode_index"] == config.episode_index]
+    frames = dataset.hf_dataset.with_format("numpy")
+    in_episode = np.asarray(frames["episode_index"]) == config.episode_index
+    episode = torch.from_numpy(np.stack(frames[ACTION])[in_episode])
     steps = torch.arange(config.frame_stride, len(episode) + config.frame_stride, config.frame_stride)
     return episode[steps.clamp_max(len(episode) - 1)].float()
 

@@ -1,0 +1,197 @@
+"""ILBiT, Mamba and Motion Copy: configs, training signal, save/load, recurrent = parallel, log-K processors."""
+
+import itertools
+
+import pytest
+import torch
+from lerobot.configs.policies import PreTrainedConfig
+from lerobot.configs.types import FeatureType, PolicyFeature
+from lerobot.datasets import LeRobotDataset
+from lerobot.datasets.factory import resolve_delta_timestamps
+from lerobot.policies.factory import get_policy_class, make_policy, make_pre_post_processors
+from lerobot.utils.constants import ACTION, OBS_STATE
+
+import lerobot_impclone  # noqa: F401  (registers the policies)
+from lerobot_impclone.policies import ILBiTConfig, MambaBilateralConfig, MotionCopyConfig
+from lerobot_impclone.policies.common import log_space_stats
+from policy_data import make_dataset
+
+torch.set_num_threads(1)
+
+SMALL = {  # small windows keep the tests fast; the defaults are documented in the configs
+    "ilbit": lambda: ILBiTConfig(device="cpu", push_to_hub=False, n_obs_steps=4, frame_stride=2),
+    "mamba_bilateral": lambda: MambaBilateralConfig(device="cpu", push_to_hub=False, sequence_length=12, frame_stride=2),
+}
+
+
+@pytest.fixture(scope="module")
+def datasets(tmp_path_factory):
+    root = tmp_path_factory.mktemp("policy_data")
+    return {space: make_dataset(root / space, space, repo_id=f"local/{space}") for space in ("trajectory", "ep")}
+
+
+def build(policy_type, dataset):
+    """Policy, processors and the windowed dataset for `policy_type`, as lerobot-train builds them."""
+    cfg = SMALL[policy_type]()
+    windowed = LeRobotDataset(
+        dataset.repo_id, root=dataset.root, delta_timestamps=resolve_delta_timestamps(cfg, dataset.meta)
+    )
+    policy = make_policy(cfg, ds_meta=windowed.meta)
+    pre, post = make_pre_post_processors(cfg, dataset_stats=windowed.meta.stats)
+    return policy, pre, post, windowed
+
+
+def batches(windowed, pre, n=4, batch_size=16):
+    loader = torch.utils.data.DataLoader(windowed, batch_size=batch_size, shuffle=True, generator=torch.Generator().manual_seed(0))
+    return [pre(b) for b in itertools.islice(loader, n)]
+
+
+def train(policy, fixed_batches, steps):
+    optimizer = policy.config.get_optimizer_preset().build(policy.get_optim_params())
+    policy.train()
+    for batch in itertools.islice(itertools.cycle(fixed_batches), steps):
+        loss, info = policy.forward(batch)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+    assert isinstance(info["mse"], float)
+
+
+def mean_loss(policy, fixed_batches):
+    policy.eval()
+    with torch.no_grad():
+        return sum(policy.forward(b)[0].item() for b in fixed_batches) / len(fixed_batches)
+
+
+def rollout(policy, pre, post, states):
+    """Actions for single-step observations (B, 24), as lerobot-eval feeds them."""
+    policy.reset()
+    return torch.stack([post(policy.select_action(pre({OBS_STATE: s}))) for s in states])
+
+
+@pytest.mark.parametrize("policy_type", ["ilbit", "mamba_bilateral"])
+def test_config_round_trip(policy_type, tmp_path):
+    cfg = SMALL[policy_type]()
+    cfg.log_k_indices = [8, 9]
+    cfg.save_pretrained(tmp_path)
+    loaded = PreTrainedConfig.from_pretrained(tmp_path)
+    assert type(loaded) is type(cfg) and loaded.type == policy_type
+    assert loaded.log_k_indices == [8, 9] and loaded.frame_stride == cfg.frame_stride
+    assert loaded.observation_delta_indices == cfg.observation_delta_indices
+    assert loaded.action_delta_indices == cfg.action_delta_indices
+    assert get_policy_class(policy_type).name == policy_type
+
+
+def test_windows_are_strided_and_one_decision_ahead():
+    ilbit, mamba = ILBiTConfig(n_obs_steps=3, frame_stride=5), MambaBilateralConfig(sequence_length=3, frame_stride=5)
+    assert ilbit.observation_delta_indices == [-10, -5, 0] and ilbit.action_delta_indices == [5]
+    assert mamba.observation_delta_indices == [-10, -5, 0] and mamba.action_delta_indices == [-5, 0, 5]
+    assert MambaBilateralConfig().optimizer_lr == ILBiTConfig().optimizer_lr == 1e-3
+    assert MambaBilateralConfig().dropout == 0.25
+
+
+@pytest.mark.parametrize("action_space", ["trajectory", "ep"])
+@pytest.mark.parametrize("policy_type", ["ilbit", "mamba_bilateral"])
+def test_loss_falls(policy_type, action_space, datasets):
+    torch.manual_seed(0)
+    policy, pre, _, windowed = build(policy_type, datasets[action_space])
+    assert policy.config.log_k_indices == (list(range(8, 16)) if action_space == "ep" else [])
+    fixed = batches(windowed, pre)
+    before = mean_loss(policy, fixed)
+    train(policy, fixed, steps=60)
+    assert mean_loss(policy, fixed) < 0.5 * before
+
+
+@pytest.mark.parametrize("policy_type", ["ilbit", "mamba_bilateral"])
+def test_save_load_gives_identical_actions(policy_type, datasets, tmp_path):
+    torch.manual_seed(0)
+    policy, pre, post, windowed = build(policy_type, datasets["ep"])
+    train(policy, batches(windowed, pre, n=2), steps=5)
+    policy.save_pretrained(tmp_path)
+    pre.save_pretrained(tmp_path)
+    post.save_pretrained(tmp_path)
+
+    loaded = get_policy_class(policy_type).from_pretrained(tmp_path)
+    loaded_pre, loaded_post = make_pre_post_processors(loaded.config, pretrained_path=str(tmp_path))
+    states = [datasets["ep"][i][OBS_STATE][None] for i in range(0, 40, 2)]
+    expected = rollout(policy.eval(), pre, post, states)
+    actual = rollout(loaded, loaded_pre, loaded_post, states)
+    torch.testing.assert_close(actual, expected, rtol=0, atol=0)
+    assert expected.shape == (len(states), 1, 16) and (expected[..., 8:] > 0).all()
+
+
+def test_mamba_recurrent_step_equals_parallel_scan():
+    torch.manual_seed(0)
+    cfg = MambaBilateralConfig(device="cpu", log_k_indices=[])
+    cfg.input_features = {OBS_STATE: PolicyFeature(FeatureType.STATE, (24,))}
+    cfg.output_features = {ACTION: PolicyFeature(FeatureType.ACTION, (16,))}
+    policy = get_policy_class("mamba_bilateral")(cfg).eval()
+    window = torch.randn(3, 40, 24) * 2  # 40 steps: several scan chunks
+    parallel = policy.predict_action_chunk({OBS_STATE: window})
+    policy.reset()
+    recurrent = torch.stack([policy.select_action({OBS_STATE: window[:, t]}) for t in range(40)], dim=1)
+    torch.testing.assert_close(recurrent, parallel, rtol=1e-5, atol=1e-5)
+    policy.reset()
+    torch.testing.assert_close(policy.select_action({OBS_STATE: window[:, 0]}), parallel[:, 0], rtol=1e-5, atol=1e-5)
+    assert not any(name.endswith(".a") for name, _ in policy.named_parameters())  # A is fixed
+    torch.testing.assert_close(policy.model.block.a[0], torch.tensor([-0.5, -0.2, -0.08, -0.032]))
+
+
+def test_log_k_processor_round_trip_and_positive_k(datasets):
+    _, pre, post, _ = build("ilbit", datasets["ep"])
+    action = torch.cat([torch.linspace(-1, 1, 8), torch.logspace(-2, 1, 8)])[None]  # K 0.01-10 Nm/rad
+    normalised = pre({OBS_STATE: torch.zeros(24), ACTION: action})[ACTION]
+    assert normalised.abs().max() < 10  # log K and its log-space stats keep targets O(1)
+    torch.testing.assert_close(post(normalised), action, rtol=1e-5, atol=1e-6)
+    assert (post(torch.randn(100, 16) * 5)[:, 8:] > 0).all()
+    names = [step.__class__.__name__ for step in post.steps]
+    assert names == ["UnnormalizerProcessorStep", "LogStiffnessProcessorStep", "DeviceProcessorStep"]
+
+
+def test_log_space_stats_exact_for_order_statistics(datasets):
+    stats = datasets["ep"].meta.stats[ACTION]
+    log_stats = log_space_stats(stats, list(range(8, 16)))
+    torch.testing.assert_close(torch.tensor(log_stats["min"][8:]), torch.tensor(stats["min"][8:]).log())
+    torch.testing.assert_close(torch.tensor(log_stats["q99"][8:]), torch.tensor(stats["q99"][8:]).log())
+    assert (log_stats["mean"][:8] == stats["mean"][:8]).all() and log_stats["count"] == stats["count"]
+    assert (log_stats["std"][8:] > 0).all()
+
+
+def test_trajectory_pipeline_has_no_log_step(datasets):
+    _, pre, post, _ = build("mamba_bilateral", datasets["trajectory"])
+    assert "LogStiffnessProcessorStep" not in [s.__class__.__name__ for s in [*pre.steps, *post.steps]]
+
+
+def test_ilbit_select_action_queues_history_and_reset_clears(datasets):
+    policy, pre, post, _ = build("ilbit", datasets["trajectory"])
+    policy.eval()
+    state = pre({OBS_STATE: torch.randn(24)})
+    policy.select_action(state)
+    policy.select_action(state)
+    assert len(policy._history) == policy.config.n_obs_steps
+    policy.reset()
+    assert len(policy._history) == 0
+    assert post(policy.select_action(state)).shape == (1, 24)
+
+
+@pytest.mark.parametrize("action_space", ["trajectory", "ep"])
+def test_motion_copy_replays_and_survives_save_load(action_space, datasets, tmp_path):
+    dataset = datasets[action_space]
+    cfg = MotionCopyConfig(
+        device="cpu", push_to_hub=False, dataset_repo_id=dataset.repo_id, dataset_root=str(dataset.root),
+        episode_index=1, frame_stride=4,
+    )
+    policy = make_policy(cfg, ds_meta=dataset.meta)
+    pre, post = make_pre_post_processors(cfg, dataset_stats=dataset.meta.stats)
+    start = dataset.meta.episodes["dataset_from_index"][1]
+    states = [torch.zeros(1, 24)] * 60
+    replay = rollout(policy, pre, post, states)[:, 0]
+    recorded = torch.stack([dataset[start + min(4 * (k + 1), 199)][ACTION] for k in range(60)])
+    torch.testing.assert_close(replay, recorded)
+    assert not list(policy.parameters())
+
+    policy.save_pretrained(tmp_path)
+    loaded = get_policy_class("motion_copy").from_pretrained(tmp_path)
+    torch.testing.assert_close(rollout(loaded, pre, post, states)[:, 0], recorded)
+    assert loaded.config.replay_length == 50
+
