@@ -13,7 +13,7 @@ from lerobot.teleoperators.utils import make_teleoperator_from_config
 from lerobot_impclone.constants import ACTION, EP_ACTION_NAMES, OBS_STATE, TRAJECTORY_NAMES, names
 from lerobot_impclone.robots import CraneX7BilateralSimConfig
 from lerobot_impclone.robots.crane_x7_bilateral_sim import SIMS
-from lerobot_impclone.sim import WipeOperator
+from lerobot_impclone.sim import BilateralSim, SimConfig, WipeOperator, record_demo
 from lerobot_impclone.teleoperators import EPOperatorConfig
 
 TAU_H = names("tau_h")
@@ -23,11 +23,11 @@ TAU_H = names("tau_h")
 def make_pair(tmp_path):
     devices = []
 
-    def make(mode="record", fps=500, seed=0):
+    def make(mode="record", fps=500, seed=0, duration=None):
         robot = make_robot_from_config(
             CraneX7BilateralSimConfig(mode=mode, fps=fps, seed=seed, calibration_dir=tmp_path / "robot")
         )
-        teleop = make_teleoperator_from_config(EPOperatorConfig(seed=seed, calibration_dir=tmp_path / "teleop"))
+        teleop = make_teleoperator_from_config(EPOperatorConfig(seed=seed, duration=duration, calibration_dir=tmp_path / "teleop"))
         devices.extend([teleop, robot])
         return robot, teleop
 
@@ -50,40 +50,36 @@ def drive(robot, teleop, n_frames):
     return np.array(states), np.array(actions)
 
 
-def test_record_mode_applies_the_operator_torque(make_pair):
-    robot, teleop = make_pair("record")
-    teleop.connect()  # lerobot-record's order: teleop first
+def test_record_mode_reproduces_record_demo(make_pair):
+    robot, teleop = make_pair("record", duration=1.0)
+    teleop.connect()  # lerobot-record's order: teleop first, so the sim is looked up lazily
     with pytest.raises(RuntimeError, match="sim_key"):
         teleop.get_action()
     robot.connect()
-    sim = SIMS["default"]
     assert list(robot.observation_features) == TRAJECTORY_NAMES
     assert list(robot.action_features) == TRAJECTORY_NAMES
-    assert set(robot.action_features) | set(TAU_H) == set(teleop.action_features)
+    assert set(teleop.action_features) == set(TRAJECTORY_NAMES) | set(TAU_H)
+    states, actions = drive(robot, teleop, 50)
 
-    operator = WipeOperator(seed=0)
-    for _ in range(20):
-        theta, omega, tau_hat = sim.leader_state()
-        act = teleop.get_action()
-        np.testing.assert_array_equal([act[k] for k in TRAJECTORY_NAMES], np.concatenate([theta, omega, tau_hat]))
-        np.testing.assert_allclose([act[k] for k in TAU_H], operator.torque(sim.time, theta, omega))
-        t0 = sim.time
-        sent = robot.send_action(act)
-        assert list(sent) == TAU_H and sim.time == pytest.approx(t0 + 0.002)
-    obs = robot.get_observation()
-    np.testing.assert_array_equal([obs[k] for k in TRAJECTORY_NAMES], np.concatenate(sim.follower_state()))
+    reference = BilateralSim(SimConfig(), seed=0)
+    reference.reset(seed=0)
+    demo = record_demo(reference, WipeOperator(seed=0, duration=1.0), reset=False)
+    follower = np.concatenate([demo[f"follower_{q}"] for q in ("theta", "omega", "tau")], axis=1)
+    leader = np.concatenate([demo[f"leader_{q}"] for q in ("theta", "omega", "tau")], axis=1)
+    np.testing.assert_allclose(states, follower[:50], rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(actions, leader[:50], rtol=1e-6, atol=1e-9)
+    assert np.abs(actions[-1, 16:] - actions[0, 16:]).max() > 1e-3  # the operator's torque did act on the leader
     with pytest.raises(KeyError, match="tau_h"):
         robot.send_action({k: 0.0 for k in TRAJECTORY_NAMES})
 
 
 def test_operator_starts_a_new_trial_when_its_plan_ends(make_pair):
-    robot, teleop = make_pair("record")
+    robot, teleop = make_pair("record", duration=0.1)
     teleop.connect()
     robot.connect()
     sim = SIMS["default"]
-    n_frames = int(np.ceil(WipeOperator(seed=0).duration / 0.002))
-    drive(robot, teleop, n_frames)
-    assert teleop.trial == 0 and sim.time >= WipeOperator(seed=0).duration - 1e-9
+    drive(robot, teleop, 50)  # exactly one 0.1 s trial
+    assert teleop.trial == 0 and sim.time == pytest.approx(0.1)
     teleop.get_action()
     assert teleop.trial == 1 and sim.time == 0.0
 

@@ -13,6 +13,8 @@ import argparse
 from dataclasses import asdict
 from pathlib import Path
 
+from tqdm import tqdm
+
 from lerobot_impclone.datasets.demos import write_demo_dataset
 
 TASKS = {"wipe": "wipe the board"}  # sim task name -> natural-language task stored in the dataset
@@ -43,10 +45,12 @@ def main(argv: list[str] | None = None) -> None:
     cfg = SimConfig(task=args.task, board_offset=args.board_offset, kp_scale=args.kp_scale)
     seeds = [args.seed + i for i in range(args.episodes)]
     sim = BilateralSim(cfg, seed=args.seed)
+    duration = {} if args.duration is None else {"duration": args.duration}
     episodes = []
-    for seed in seeds:
+    for seed in tqdm(seeds, desc="recording demos", unit="ep"):
         sim.reset(seed=seed)
-        episodes.append(record_demo(sim, WipeOperator(seed=seed), duration=args.duration))
+        operator = WipeOperator(seed=seed, board_offset=args.board_offset, **duration)
+        episodes.append(record_demo(sim, operator, reset=False))
     settings = {"sim_config": asdict(cfg), "episode_seeds": seeds, "duration": args.duration}
     dataset = write_demo_dataset(
         episodes, args.repo_id, args.root, task=TASKS[args.task], push_to_hub=args.push_to_hub,

@@ -14,9 +14,11 @@ class EPOperatorConfig(TeleoperatorConfig):
 
     task: the operator's plan, "wipe".
     seed: seed of the first trial (plan variation, tremor); trial n uses seed + n.
+    duration: length of one trial's plan, s (None: the operator model's default, 15 s for wiping).
     sim_key: the `crane_x7_bilateral_sim` robot's sim_key whose simulation this operator acts on.
     """
 
     task: str = "wipe"
     seed: int = 0
+    duration: float | None = None
     sim_key: str = "default"
