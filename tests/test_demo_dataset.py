@@ -101,3 +101,29 @@ def test_push_to_hub_goes_through_lerobot(tmp_path, monkeypatch):
     assert uploads[0]["folder_path"] == root
     assert ("create_repo", {"repo_id": "someone/wipe_demos", "private": None, "repo_type": "dataset",
                             "exist_ok": True}) in calls
+
+
+def test_record_cli_ground_truth_matches_the_operator(tmp_path):
+    from lerobot_impclone.datasets.record_cli import main
+    from lerobot_impclone.sim import WipeOperator
+
+    root = tmp_path / "wipe"
+    main(["--episodes", "2", "--duration", "0.4", "--seed", "5", "--board-offset", "-0.02",
+          "--repo-id", "local/wipe", "--root", str(root)])
+    ds = LeRobotDataset("local/wipe", root=root)
+    assert ds.meta.total_episodes == 2 and ds.meta.total_frames == 2 * 200
+    settings = load_sim_settings(ds)
+    assert settings["episode_seeds"] == [5, 6] and settings["sim_config"]["board_offset"] == -0.02
+
+    for i, seed in enumerate((5, 6)):
+        operator = WipeOperator(seed=seed, duration=0.4, board_offset=-0.02)  # rebuilt independently
+        times = frames(ds, "frame_index", i)[:, 0] * 0.002
+        plans = [operator.plan(t) for t in times]
+        np.testing.assert_allclose(frames(ds, TRUTH_K, i), [k for k, _ in plans], rtol=1e-5)
+        np.testing.assert_allclose(frames(ds, TRUTH_THETA_EQ, i), [eq for _, eq in plans], rtol=1e-5, atol=1e-6)
+        phase = frames(ds, TRUTH_PHASE, i)[:, 0]
+        # the sim clock sums 1 ms steps, so a frame exactly on a phase boundary may fall on either side of it
+        on_either_side = [(p == operator.phase(t - 1e-9)) or (p == operator.phase(t + 1e-9)) for p, t in zip(phase, times)]
+        assert all(on_either_side) and set(phase) == {0, 1, 2}
+    # the two trials differ (seeded plan variation and initial-pose noise)
+    assert not np.allclose(frames(ds, ACTION, 0), frames(ds, ACTION, 1))
