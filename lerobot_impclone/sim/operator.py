@@ -37,7 +37,7 @@ from lerobot_impclone.sim.kinematics import solve_ik, tool_down_rotation
 from lerobot_impclone.sim.scene import BOARD_HEIGHT, BOARD_X, CLEANER_FACE, home_pose
 
 K_MOVE = np.array([2.0, 3.0, 1.0, 2.0, 0.5, 0.8, 0.3, 0.3])  # Nm/rad
-K_PRESS = np.array([2.5, 4.0, 1.0, 3.0, 0.5, 1.0, 0.3, 0.3])  # Nm/rad
+K_PRESS = np.array([2.5, 8.0, 1.0, 6.0, 0.5, 2.0, 0.3, 0.3])  # Nm/rad
 MU = 0.2  # s, D_h = MU K_h
 PRESS_DEPTH = 0.06  # m, equilibrium of the cleaner face below the board surface
 HOVER = 0.05  # m, approach height above the board
