@@ -114,6 +114,7 @@ def test_record_cli_ground_truth_matches_the_operator(tmp_path):
     assert ds.meta.total_episodes == 2 and ds.meta.total_frames == 2 * 200
     settings = load_sim_settings(ds)
     assert settings["episode_seeds"] == [5, 6] and settings["sim_config"]["board_offset"] == -0.02
+    assert settings["duration_s"] == pytest.approx(0.4) and len(settings["bilateral_gains"]["kp"]) == 8
 
     for i, seed in enumerate((5, 6)):
         operator = WipeOperator(seed=seed, duration=0.4, board_offset=-0.02)  # rebuilt independently
@@ -123,7 +124,7 @@ def test_record_cli_ground_truth_matches_the_operator(tmp_path):
         np.testing.assert_allclose(frames(ds, TRUTH_THETA_EQ, i), [eq for _, eq in plans], rtol=1e-5, atol=1e-6)
         phase = frames(ds, TRUTH_PHASE, i)[:, 0]
         # the sim clock sums 1 ms steps, so a frame exactly on a phase boundary may fall on either side of it
-        on_either_side = [(p == operator.phase(t - 1e-9)) or (p == operator.phase(t + 1e-9)) for p, t in zip(phase, times)]
+        on_either_side = [p in (operator.phase(t - 1e-9), operator.phase(t + 1e-9)) for p, t in zip(phase, times)]
         assert all(on_either_side) and set(phase) == {0, 1, 2}
     # the two trials differ (seeded plan variation and initial-pose noise)
     assert not np.allclose(frames(ds, ACTION, 0), frames(ds, ACTION, 1))

@@ -27,7 +27,9 @@ def make_pair(tmp_path):
         robot = make_robot_from_config(
             CraneX7BilateralSimConfig(mode=mode, fps=fps, seed=seed, calibration_dir=tmp_path / "robot")
         )
-        teleop = make_teleoperator_from_config(EPOperatorConfig(seed=seed, duration=duration, calibration_dir=tmp_path / "teleop"))
+        teleop = make_teleoperator_from_config(
+            EPOperatorConfig(seed=seed, duration=duration, calibration_dir=tmp_path / "teleop")
+        )
         devices.extend([teleop, robot])
         return robot, teleop
 
@@ -84,16 +86,18 @@ def test_operator_starts_a_new_trial_when_its_plan_ends(make_pair):
     assert teleop.trial == 1 and sim.time == 0.0
 
 
-@pytest.mark.parametrize(("mode", "names_", "fps"), [("ep", EP_ACTION_NAMES, 500), ("trajectory", TRAJECTORY_NAMES, 100)])
-def test_execution_modes(make_pair, mode, names_, fps):
+@pytest.mark.parametrize(
+    ("mode", "action_names", "fps"), [("ep", EP_ACTION_NAMES, 500), ("trajectory", TRAJECTORY_NAMES, 100)]
+)
+def test_execution_modes(make_pair, mode, action_names, fps):
     robot, _ = make_pair(mode, fps=fps)
     robot.connect()
     sim = SIMS["default"]
-    assert list(robot.action_features) == names_
+    assert list(robot.action_features) == action_names
     obs = robot.get_observation()
     theta = np.array([obs[k] for k in names("pos")])
     values = np.r_[theta, np.full(8, 2.0)] if mode == "ep" else np.r_[theta, np.zeros(16)]
-    sent = robot.send_action(dict(zip(names_, values, strict=True)))
+    sent = robot.send_action(dict(zip(action_names, values, strict=True)))
     np.testing.assert_allclose(list(sent.values()), values)
     assert sim.time == pytest.approx(0.002 * 500 / fps)  # fps 100: each action is held for 5 ticks
     with pytest.raises(KeyError):

@@ -2,14 +2,14 @@
 
 Layout (DESIGN.md, Conventions), one frame per 2 ms control tick (500 Hz, no video):
 
-| key                   | shape | content                                                  | names                |
-|-----------------------|-------|----------------------------------------------------------|----------------------|
-| `observation.state`   | (24,) | follower `[θ (rad), ω (rad/s), τ̂ (Nm, RFOB)]`             | `TRAJECTORY_NAMES`   |
-| `action`              | (24,) | leader `[θ, ω, τ̂]` (τ̂ = the operator's torque as seen)   | `TRAJECTORY_NAMES`   |
-| `truth.k_h`           | (8,)  | operator stiffness K_h(t), Nm/rad                        | `j1.k_h` …           |
-| `truth.theta_h_eq`    | (8,)  | operator equilibrium point θ_h_eq(t), rad                | `j1.theta_h_eq` …    |
-| `truth.contact_force` | (1,)  | exact tool-board normal force, N                         | `contact_force`      |
-| `truth.phase`         | (1,)  | operator plan phase index (int64)                        | `phase`              |
+| key                   | shape | content                                                | names              |
+|-----------------------|-------|--------------------------------------------------------|--------------------|
+| `observation.state`   | (24,) | follower `[θ (rad), ω (rad/s), τ̂ (Nm, RFOB)]`         | `TRAJECTORY_NAMES` |
+| `action`              | (24,) | leader `[θ, ω, τ̂]` (τ̂ = the operator's torque as seen) | `TRAJECTORY_NAMES` |
+| `truth.k_h`           | (8,)  | operator stiffness K_h(t), Nm/rad                      | `j1.k_h` …         |
+| `truth.theta_h_eq`    | (8,)  | operator equilibrium point θ_h_eq(t), rad              | `j1.theta_h_eq` …  |
+| `truth.contact_force` | (1,)  | exact tool-board normal force, N                       | `contact_force`    |
+| `truth.phase`         | (1,)  | operator plan phase (0 reach, 1 press/wipe, 2 lift)    | `phase`            |
 
 Ground truth stays under `truth.*`: `dataset_to_policy_features` ignores it, so no policy ever sees it.
 

@@ -13,6 +13,7 @@ import argparse
 from dataclasses import asdict
 from pathlib import Path
 
+import numpy as np
 from tqdm import tqdm
 
 from lerobot_impclone.datasets.demos import write_demo_dataset
@@ -51,7 +52,12 @@ def main(argv: list[str] | None = None) -> None:
         sim.reset(seed=seed)
         operator = WipeOperator(seed=seed, board_offset=args.board_offset, **duration)
         episodes.append(record_demo(sim, operator, reset=False))
-    settings = {"sim_config": asdict(cfg), "episode_seeds": seeds, "duration": args.duration}
+    settings = {
+        "sim_config": asdict(cfg),
+        "bilateral_gains": {name: np.asarray(v).tolist() for name, v in asdict(sim.gains).items()},
+        "episode_seeds": seeds,
+        "duration_s": episodes[0]["time"][-1] + cfg.control_dt,
+    }
     dataset = write_demo_dataset(
         episodes, args.repo_id, args.root, task=TASKS[args.task], push_to_hub=args.push_to_hub,
         sim_settings=settings, overwrite=args.overwrite,

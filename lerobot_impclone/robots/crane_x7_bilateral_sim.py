@@ -86,7 +86,8 @@ class CraneX7BilateralSim(Robot):
         cfg = self.config
         if cfg.sim_key in SIMS:
             raise RuntimeError(f"sim_key {cfg.sim_key!r} is already in use by another robot")
-        sim = BilateralSim(SimConfig(task=cfg.task, board_offset=cfg.board_offset, kp_scale=cfg.kp_scale), seed=cfg.seed)
+        sim_cfg = SimConfig(task=cfg.task, board_offset=cfg.board_offset, kp_scale=cfg.kp_scale)
+        sim = BilateralSim(sim_cfg, seed=cfg.seed)
         sim.reset(seed=cfg.seed)
         self._sim = SIMS[cfg.sim_key] = sim
 
