@@ -31,6 +31,7 @@ INIT, PROPAGATE, RESAMPLE = 1, 2, 3
 @njit(inline="always", cache=True)
 def mix64(x):
     """SplitMix64 finaliser: a bijective avalanche hash of a uint64."""
+    x = np.uint64(x)
     x = (x ^ (x >> _S30)) * _M1
     x = (x ^ (x >> _S27)) * _M2
     return x ^ (x >> _S31)
@@ -47,7 +48,7 @@ def stream_key(seed, episode, dof, purpose):
 
 @njit(inline="always", cache=True)
 def _draw(key, counter):
-    return mix64(key + (np.uint64(counter) + np.uint64(1)) * _GOLDEN)
+    return mix64(np.uint64(key) + (np.uint64(counter) + np.uint64(1)) * _GOLDEN)
 
 
 @njit(inline="always", cache=True)
