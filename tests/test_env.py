@@ -9,6 +9,7 @@ from lerobot.utils.constants import ACTION, OBS_STATE
 
 from lerobot_impclone.envs import ENV_IDS, CraneX7EnvConfig
 from lerobot_impclone.envs.crane_x7_env import ContactWindow
+from lerobot_impclone.sim import BilateralSim, SimConfig, WipeOperator, record_demo
 
 ENV_ID = ENV_IDS["wipe"]
 J1 = 0  # the base yaw: gravity does not act on it, so a command on it shows cleanly
@@ -31,6 +32,23 @@ def test_contact_window_success_rule():
     for force in [5.0] * 4:  # too short (8 ms < 10 ms)
         window.update(force)
     assert not window.is_success
+
+
+def test_demo_and_its_ep_replay_pass_the_success_test():
+    """The success rule accepts a recorded demonstration, and EP execution of the operator's true plan."""
+    sim = BilateralSim(SimConfig(), seed=0)
+    sim.reset(seed=0)
+    demo = record_demo(sim, WipeOperator(seed=0), reset=False)  # the default 15 s wipe
+    window = ContactWindow(1.0, 0.9, 1.0, 20.0)  # CraneX7EnvConfig's defaults
+    for force in demo["contact_force"]:
+        window.update(force)
+    assert window.is_success
+
+    env = gym.make(ENV_ID, decision_period_ticks=5)  # default episode: 1500 steps = 15 s
+    env.reset(seed=0)
+    for k in range(0, len(demo["time"]), 5):
+        _, _, _, truncated, info = env.step(np.r_[demo["truth_theta_eq"][k], demo["truth_k"][k]].astype(np.float32))
+    assert truncated and info["is_success"] and info["f_avg"] > 1.0
 
 
 def rollout(env, seed, actions):
