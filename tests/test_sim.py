@@ -1,6 +1,8 @@
 """Physics checks of the simulated bilateral pair (short episodes; tolerances stated in each test)."""
 
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -147,10 +149,14 @@ def test_same_seed_same_demo_other_seed_differs(demo):
 
 
 def test_render_offscreen():
-    os.environ.setdefault("MUJOCO_GL", "egl")
-    sim = BilateralSim(SimConfig())
-    try:
-        image = sim.render(64, 48)
-    except Exception as exc:  # no GL backend on this machine
-        pytest.skip(f"no offscreen GL backend: {exc}")
-    assert image.shape == (48, 64, 3) and image.dtype == np.uint8 and image.std() > 0
+    """MuJoCo picks its GL backend at import, so render in a fresh process with MUJOCO_GL set (egl, else osmesa)."""
+    code = ("from lerobot_impclone.sim import BilateralSim, SimConfig; im = BilateralSim(SimConfig()).render(64, 48); "
+            "assert im.shape == (48, 64, 3) and im.dtype.name == 'uint8' and im.std() > 0")
+    errors = []
+    for backend in ("egl", "osmesa"):
+        run = subprocess.run([sys.executable, "-c", code], env={**os.environ, "MUJOCO_GL": backend},
+                             capture_output=True, text=True, timeout=120)
+        if run.returncode == 0:
+            return
+        errors.append(f"{backend}: {run.stderr.strip().splitlines()[-1:]}")
+    pytest.skip(f"no offscreen GL backend works: {errors}")

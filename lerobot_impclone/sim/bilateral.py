@@ -20,6 +20,10 @@ inside the position loop's bandwidth, RFOB slower to smooth the force channel, w
     DOB                                 g_d = 2 pi 20 Hz
     RFOB                                g_r = 2 pi 10 Hz   (recorded tau_hat lags the true torque by ~1 / g_r = 16 ms)
 
+EP execution follows the paper's asymmetric law: tau_human_est enters the leader's tau_ref alone, so at rest the
+follower presses with -tau_hat_f = tau_human_est + tau_hat_l (tau_hat_l ~ 0, the leader is unheld) and the leader
+leads the follower by tau_human_est / (J Kp): the stiffness K_eq acts in series with the position loop's J Kp.
+
 Joint order per arm: J1..J7, gripper (constants.JOINTS); the gripper is finger_a's joint, finger_b follows it through
 an equality constraint and its torques are lumped onto the gripper DOF.
 """
@@ -73,7 +77,7 @@ class BilateralSim:
         self._mimic_of = np.flatnonzero(mimic_jnt >= 0)
         self._mimic_qpos = mimic_qpos[self._mimic_of]
         self._torque_limit = m.actuator_ctrlrange[self._act, 1].copy()
-        self.identified = IdentifiedModel(spec, self._qpos, self._dof, mimic_qpos, mimic_dof)
+        self.identified = IdentifiedModel(spec, self._dof, mimic_dof)
         self._home = home_pose()
         n = 2 * N_JOINTS
         dt = self.cfg.control_dt
@@ -113,7 +117,7 @@ class BilateralSim:
         mujoco.mj_forward(m, d)
         self._theta[:] = theta
         self._velocity.reset(theta)
-        self._dob.reset(self.identified.gravity(theta))
+        self._dob.reset(self.identified.gravity(d.qpos))
         self._rfob.reset()
         self._tau_m[:] = 0.0
 
@@ -199,4 +203,4 @@ class BilateralSim:
         np.take(d.qpos, self._qpos, out=self._theta)
         omega = self._velocity.update(self._theta)
         self._dob.update(self._tau_m, omega)
-        self._rfob.update(self._tau_m, omega, self.identified.torque(self._theta, omega))
+        self._rfob.update(self._tau_m, omega, self.identified.torque(d.qpos, omega))

@@ -18,12 +18,11 @@ FRICTION_VELOCITY = 0.02  # rad/s, smoothing of sign(omega)
 class IdentifiedModel:
     """tau_model(theta, omega) (n,) Nm: the torque the motors need against gravity and friction, per the model.
 
-    spec: the scene's MjSpec (copied and perturbed here); qpos_index (n,) the controlled joints' qpos addresses;
-    mimic_index (n,) the qpos address of each joint's mimic joint, or -1 (its torque is added to the driven joint).
+    spec: the scene's MjSpec (copied and perturbed here); dof_index (n,) the controlled joints' dof addresses;
+    mimic_dof (n,) the dof address of each joint's mimic joint, or -1 (its torque is lumped onto the driven joint).
     """
 
-    def __init__(self, spec: mujoco.MjSpec, qpos_index: np.ndarray, dof_index: np.ndarray, mimic_qpos: np.ndarray,
-                 mimic_dof: np.ndarray):
+    def __init__(self, spec: mujoco.MjSpec, dof_index: np.ndarray, mimic_dof: np.ndarray):
         perturbed = spec.copy()
         for body in perturbed.bodies:
             body.mass *= 1.0 + MASS_ERROR
@@ -31,23 +30,22 @@ class IdentifiedModel:
         model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
         self.model = model
         self.data = mujoco.MjData(model)
-        self.qpos_index = qpos_index
         self.dof_index = dof_index
-        has_mimic = mimic_qpos >= 0
+        has_mimic = mimic_dof >= 0
         self.mimic_of = np.flatnonzero(has_mimic)
-        self.mimic_qpos = mimic_qpos[has_mimic]
         self.mimic_dof = mimic_dof[has_mimic]
         self.coulomb = (1.0 + FRICTION_ERROR) * model.dof_frictionloss[dof_index]
         self.coulomb[self.mimic_of] += (1.0 + FRICTION_ERROR) * model.dof_frictionloss[self.mimic_dof]
         self.viscous = model.dof_damping[dof_index].copy()
         self.viscous[self.mimic_of] += model.dof_damping[self.mimic_dof]
-        self.out = np.zeros(len(qpos_index))
+        self.out = np.zeros(len(dof_index))
 
-    def gravity(self, theta: np.ndarray) -> np.ndarray:
-        """Identified holding torque (n,) Nm at joint angles theta (n,) rad (a view; copy to keep)."""
-        qpos = self.data.qpos
-        qpos[self.qpos_index] = theta
-        qpos[self.mimic_qpos] = theta[self.mimic_of]
+    def gravity(self, qpos: np.ndarray) -> np.ndarray:
+        """Identified holding torque (n,) Nm of the controlled joints at the scene's qpos (a view; copy to keep).
+
+        qpos: the full joint-position vector of the scene model (the copy has the same layout).
+        """
+        np.copyto(self.data.qpos, qpos)
         mujoco.mj_kinematics(self.model, self.data)
         mujoco.mj_comPos(self.model, self.data)
         mujoco.mj_rne(self.model, self.data, 0, self.data.qfrc_bias)
@@ -56,8 +54,8 @@ class IdentifiedModel:
         self.out[self.mimic_of] += bias[self.mimic_dof]
         return self.out
 
-    def torque(self, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
-        """tau_model (n,) Nm = gravity(theta) + identified friction(omega) (a view; copy to keep)."""
-        out = self.gravity(theta)
+    def torque(self, qpos: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        """tau_model (n,) Nm = gravity(qpos) + identified friction(omega (n,) rad/s) (a view; copy to keep)."""
+        out = self.gravity(qpos)
         out += self.coulomb * np.tanh(omega / FRICTION_VELOCITY) + self.viscous * omega
         return out

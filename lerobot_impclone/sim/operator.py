@@ -18,11 +18,13 @@ particle filter's settings, sigma_K 0.02 Nm/rad per step and K >= 0.01, point to
 
     joint          J1   J2   J3   J4   J5   J6   J7   gripper
     K_move         2.0  3.0  1.0  2.0  0.5  0.8  0.3  0.3      reach and lift
-    K_press        2.5  4.0  1.0  3.0  0.5  1.0  0.3  0.3      descend and wipe (the operator stiffens to press)
+    K_press        2.5  8.0  1.0  6.0  0.5  2.0  0.3  0.3      descend and wipe (the operator stiffens to press)
 
 Shoulder and elbow (J2, J4) are stiffest, as in human arms; the wrist roll/yaw joints are loosest. With
-PRESS_DEPTH = 6 cm the cleaner presses the board with ~4-5 N (the paper's operator pressed 4-5 N; its Cartesian EP
-lost contact beyond -6 cm, which puts the equilibrium about 6 cm past the surface). MU = 0.2 s gives the pair a
+PRESS_DEPTH = 6 cm the cleaner presses the board with F_avg ~4 N (seed 0: 4.0 N; the paper's operator pressed 4-5 N;
+its Cartesian EP lost contact beyond -6 cm, which puts the equilibrium about 6 cm past the surface). K_press at J2
+(8 Nm/rad) is a third of the trajectory-replay spring J Kp / Kf = 22 Nm/rad there, so EP execution is the softer
+spring, as DESIGN.md expects for a hand lightly holding a light leader. MU = 0.2 s gives the pair a
 damping ratio of about 0.4-0.7 per joint. Transitions in K_h are smoothed over 0.3 s.
 
 Trial-to-trial variation (from the seed): press depth x U(0.85, 1.15), K_h x lognormal(0, 0.1) per joint, wipe
