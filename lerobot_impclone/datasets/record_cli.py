@@ -26,7 +26,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--task", choices=sorted(TASKS), default="wipe")
     p.add_argument("--episodes", type=int, default=10)
     p.add_argument("--board-offset", type=float, default=0.0, help="board height offset, m (positive = higher)")
-    p.add_argument("--kp-scale", type=float, default=1.0, help="scale of the bilateral position gains Kp")
+    p.add_argument("--kp-scale", type=float, default=1.0, help="follower Kp scale in trajectory replay (stored with the demos)")
     p.add_argument("--seed", type=int, default=0, help="seed of episode 0; episode i uses seed + i")
     p.add_argument("--duration", type=float, default=None, help="episode length, s (default: the operator plan's)")
     p.add_argument("--repo-id", default="local/wipe_demos")
