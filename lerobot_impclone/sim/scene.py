@@ -72,9 +72,10 @@ def build_spec(board_offset: float, timestep: float) -> mujoco.MjSpec:
     world.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.45, 1.0, 0.02], pos=[0.2, -0.3, -0.02],
                    rgba=[0.6, 0.45, 0.3, 1], **SCENE_GEOM)
     surface = BOARD_HEIGHT + board_offset
-    stand = max(surface - 2 * BOARD_HALF[2], 1e-3) / 2
-    world.add_geom(name="board_stand", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.08, 0.12, stand],
-                   pos=[BOARD_X, 0, stand], rgba=[0.3, 0.3, 0.3, 1], **SCENE_GEOM)
+    stand = (surface - 2 * BOARD_HALF[2]) / 2  # half height of the stand between the table and the board
+    if stand > 0:
+        world.add_geom(name="board_stand", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.08, 0.12, stand],
+                       pos=[BOARD_X, 0, stand], rgba=[0.3, 0.3, 0.3, 1], **SCENE_GEOM)
     world.add_geom(name="board", type=mujoco.mjtGeom.mjGEOM_BOX, size=BOARD_HALF,
                    pos=[BOARD_X, 0, surface - BOARD_HALF[2]], rgba=[0.97, 0.97, 0.97, 1], **SCENE_GEOM)
     world.add_site(name="board_surface", pos=[BOARD_X, 0, surface])
