@@ -160,3 +160,16 @@ def test_render_offscreen():
             return
         errors.append(f"{backend}: {run.stderr.strip().splitlines()[-1:]}")
     pytest.skip(f"no offscreen GL backend works: {errors}")
+
+
+def test_task_space_hand_pulls_the_tool_toward_its_equilibrium():
+    from lerobot_impclone.sim.kinematics import forward_kinematics
+    from lerobot_impclone.sim.operator import task_space_hand_torque
+
+    sim = BilateralSim(SimConfig())
+    x0, _ = forward_kinematics(sim.leader_state()[0][:7], CLEANER_FACE)
+    x_eq = x0 + np.array([0.0, 0.03, 0.0])
+    for _ in range(400):
+        sim.tick_demo(task_space_hand_torque(np.full(3, 80.0), x_eq, *sim.true_leader_state()))
+    x1, _ = forward_kinematics(sim.follower_state()[0][:7], CLEANER_FACE)
+    assert x1[1] - x0[1] > 0.01  # m: the follower's tool moved toward the equilibrium with the leader

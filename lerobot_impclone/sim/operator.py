@@ -4,7 +4,9 @@ The operator's hand on the leader applies, per joint (J1..J7, gripper),
 
     tau_h = K_h(t) (theta_h_eq(t) - theta_l) - D_h omega_l,        D_h = MU K_h   (the lambda-model's damping)
 
-Both K_h(t) and theta_h_eq(t) are known, so every estimate of them can be scored against the truth.
+Both K_h(t) and theta_h_eq(t) are known, so every estimate of them can be scored against the truth. A task-space
+hand, tau_h = J_v^T (K (x_eq - x) - MU K x') with K in N/m per axis (task_space_hand_torque), is there for the
+Cartesian variant; the wiping plan itself is in joint space.
 
 Wiping plan (fractions of `duration`, the paper's demos last ~15 s): reach from home to 5 cm above the board
 (phase 0, 15 %), descend and press with theta_h_eq at PRESS_DEPTH below the board surface (10 %), wipe back and
@@ -35,7 +37,7 @@ amplitude ~1.5 mrad each) and a slow 0.2-0.5 Hz drift (amplitude ~5 mrad) added 
 import numpy as np
 
 from lerobot_impclone.constants import N_JOINTS
-from lerobot_impclone.sim.kinematics import solve_ik, tool_down_rotation
+from lerobot_impclone.sim.kinematics import forward_kinematics, jacobian, solve_ik, tool_down_rotation
 from lerobot_impclone.sim.scene import BOARD_HEIGHT, BOARD_X, CLEANER_FACE, home_pose
 
 K_MOVE = np.array([2.0, 3.0, 1.0, 2.0, 0.5, 0.8, 0.3, 0.3])  # Nm/rad
@@ -54,6 +56,19 @@ REACH, WIPE, LIFT = 0, 1, 2  # phase labels
 def hand_torque(k_h: np.ndarray, theta_eq: np.ndarray, theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """tau_h = K_h (theta_eq - theta) - MU K_h omega, (8,) Nm, from K_h Nm/rad, theta_eq and theta rad, omega rad/s."""
     return k_h * (theta_eq - theta - MU * omega)
+
+
+def task_space_hand_torque(k_task: np.ndarray, x_eq: np.ndarray, theta: np.ndarray, omega: np.ndarray,
+                           tool_offset: float = CLEANER_FACE) -> np.ndarray:
+    """Task-space EP hand: tau_h = J_v^T (K (x_eq - x) - MU K x'), (8,) Nm (gripper 0).
+
+    k_task (3,) N/m per world axis, x_eq (3,) m in the arm's base frame, theta (8,) rad, omega (8,) rad/s; x and J_v
+    (3, 7) of the point tool_offset m along gripper_base's z axis (default: the cleaner face).
+    """
+    x, _ = forward_kinematics(theta[:7], tool_offset)
+    jv, _ = jacobian(theta[:7], tool_offset)
+    force = k_task * (x_eq - x - MU * (jv @ omega[:7]))
+    return np.append(jv.T @ force, 0.0)
 
 
 def _min_jerk(s: float) -> float:
