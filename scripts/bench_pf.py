@@ -8,7 +8,8 @@ default truncation ("likelihood") and systematic resampling. Both are scored aga
     .venv/bin/python scripts/bench_pf.py --small    # 2 x 1500 x 4 x 200, a quick check
 
 One-time numba compilation is excluded: `estimate_ep` is called once on a tiny input first (and the kernel is
-cached on disk). Timings are wall clock of the whole estimate, best and median of --runs runs each.
+cached on disk). Runs of the two alternate (reference, fast, reference, fast, ...) so that load from other
+processes hits both alike; wall-clock and process CPU time (all threads) are reported, best and median of each.
 """
 
 import argparse
@@ -67,35 +68,42 @@ def accuracy(k, eq, data, warmup: int) -> dict:
     }
 
 
-def timed(fn, runs: int):
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return result, min(times), statistics.median(times)
+def timed(fn) -> tuple[object, float, float]:
+    """(result, wall s, process CPU s) of one call."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    result = fn()
+    return result, time.perf_counter() - wall, time.process_time() - cpu
+
+
+def summary(name: str, walls: list[float], cpus: list[float]) -> str:
+    return (f"{name}: wall best {min(walls):7.2f} s, median {statistics.median(walls):7.2f} s; "
+            f"CPU best {min(cpus):7.2f} s over {len(walls)} runs")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--small", action="store_true", help="2 episodes x 1500 steps x 4 DOF x 200 particles")
-    parser.add_argument("--runs", type=int, default=3, help="timed runs of the fast filter")
-    parser.add_argument("--reference-runs", type=int, default=1, help="timed runs of the reference")
+    parser.add_argument("--runs", type=int, default=3, help="timed runs of each implementation, alternating")
     args = parser.parse_args()
     e, t, d, n = (2, 1500, 4, 200) if args.small else (10, 7500, 8, 1000)
     cfg = PFConfig(n_particles=n)
     data = make_synthetic_episodes(n_episodes=e, n_steps=t, n_dof=d, seed=0)
     estimate_ep(data.theta[:1, :20], data.tau[:1, :20], cfg)  # compile (or load the cache) outside the timing
 
-    fast, fast_best, fast_med = timed(lambda: estimate_ep(data.theta, data.tau, cfg, seed=0), args.runs)
-    (ref_k, ref_eq), ref_best, ref_med = timed(
-        lambda: reference_estimate(data.theta, data.tau, cfg, seed=0), args.reference_runs
-    )
+    times = {"fast": ([], []), "reference": ([], [])}
+    for _ in range(args.runs):
+        (ref_k, ref_eq), wall, cpu = timed(lambda: reference_estimate(data.theta, data.tau, cfg, seed=0))
+        times["reference"][0].append(wall), times["reference"][1].append(cpu)
+        fast, wall, cpu = timed(lambda: estimate_ep(data.theta, data.tau, cfg, seed=0))
+        times["fast"][0].append(wall), times["fast"][1].append(cpu)
     warmup = t // 5
     print(f"scale: {e} episodes x {t} steps x {d} DOF x {n} particles ({2 * e * t * d * n:.2e} normal draws)")
-    print(f"fast estimate_ep : best {fast_best:7.2f} s, median {fast_med:7.2f} s over {args.runs} runs")
-    print(f"NumPy reference  : best {ref_best:7.2f} s, median {ref_med:7.2f} s over {args.reference_runs} runs")
-    print(f"speed-up (best/best): {ref_best / fast_best:.1f}x   (median/median): {ref_med / fast_med:.1f}x")
+    (fast_wall, fast_cpu), (ref_wall, ref_cpu) = times["fast"], times["reference"]
+    print(summary("fast estimate_ep", fast_wall, fast_cpu))
+    print(summary("NumPy reference ", ref_wall, ref_cpu))
+    print(f"wall speed-up: best/best {min(ref_wall) / min(fast_wall):.1f}x, median/median "
+          f"{statistics.median(ref_wall) / statistics.median(fast_wall):.1f}x, worst pair "
+          f"{min(r / f for r, f in zip(ref_wall, fast_wall)):.1f}x; CPU-time ratio {min(ref_cpu) / min(fast_cpu):.1f}x")
     print(f"mean ESS (fast): {fast.ess.mean():.0f} of {n}")
     for name, (k, eq) in (("fast", (fast.k_eq, fast.theta_eq)), ("reference", (ref_k, ref_eq))):
         acc = accuracy(k, eq, data, warmup)

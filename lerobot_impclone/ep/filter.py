@@ -47,7 +47,7 @@ class EPEstimate:
     ess: np.ndarray | list
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _run_filter(theta, tau, out, start, d, keys, n, p, scheme, truncation):
     """Run one filter over theta, tau (T,) float32; write rows start..start+T of out[:, :, d] (5 outputs).
 
@@ -115,7 +115,7 @@ def _run_filter(theta, tau, out, start, d, keys, n, p, scheme, truncation):
             logw[:] = 0.0
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def _pf_kernel(theta, tau, starts, lengths, keys, n, p, scheme, truncation, out):
     """All filters: theta, tau (sum T_e, D) float32 with episode e at rows starts[e]:starts[e]+lengths[e]."""
     n_dof = theta.shape[1]

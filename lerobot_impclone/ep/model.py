@@ -8,13 +8,13 @@ import numpy as np
 from numba import njit
 
 
-@njit(inline="always", cache=True)
+@njit(inline="always", cache=True, error_model="numpy")
 def ep_torque(k_eq, theta_eq, theta):
     """tau = K_eq (theta_eq - theta), Nm, from Nm/rad and rad."""
     return k_eq * (theta_eq - theta)
 
 
-@njit(inline="always", cache=True)
+@njit(inline="always", cache=True, error_model="numpy")
 def transition(k_prev, theta_eq_prev, theta, eps_k, eps_theta, gamma, beta, k_min):
     """One step of the paper's transition for one particle; returns (K_t, theta_eq_t).
 
@@ -26,7 +26,7 @@ def transition(k_prev, theta_eq_prev, theta, eps_k, eps_theta, gamma, beta, k_mi
     return max(k_prev + eps_k, k_min), theta_eq
 
 
-@njit(inline="always", cache=True)
+@njit(inline="always", cache=True, error_model="numpy")
 def log_likelihood(k_eq, theta_eq, theta, tau, inv_two_sigma2):
     """log L = -(K (theta_eq - theta) - tau)^2 / (2 sigma^2); inv_two_sigma2 = 1 / (2 sigma^2) in 1/Nm^2."""
     r = ep_torque(k_eq, theta_eq, theta) - tau

@@ -13,7 +13,7 @@ SYSTEMATIC, STRATIFIED, MULTINOMIAL, RESIDUAL = 0, 1, 2, 3
 SCHEME_CODES = {"systematic": SYSTEMATIC, "stratified": STRATIFIED, "multinomial": MULTINOMIAL, "residual": RESIDUAL}
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _inverse_cdf(weights, positions, out, start):
     """Write to out[start:start+len(positions)] the index i with cdf[i-1] <= p < cdf[i] for sorted positions p."""
     n = weights.size
@@ -26,7 +26,7 @@ def _inverse_cdf(weights, positions, out, start):
         out[start + j] = i
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _sorted_uniforms(m, key, counter0):
     """m sorted iid uniforms in [0, 1), from normalised cumulative exponential spacings."""
     spacings = np.empty(m + 1)
@@ -36,7 +36,7 @@ def _sorted_uniforms(m, key, counter0):
     return positions[:m] / positions[m]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def resample(weights, scheme, key, counter0, out):
     """Fill `out` (int, N) with ancestor indices drawn from normalised `weights` (float64, N) by `scheme` code."""
     n = weights.size

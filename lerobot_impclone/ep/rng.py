@@ -28,7 +28,7 @@ _TWO_M53 = 2.0**-53
 INIT, PROPAGATE, RESAMPLE = 1, 2, 3
 
 
-@njit(inline="always", cache=True)
+@njit(inline="always", cache=True, error_model="numpy")
 def mix64(x):
     """SplitMix64 finaliser: a bijective avalanche hash of a uint64."""
     x = np.uint64(x)
@@ -37,7 +37,7 @@ def mix64(x):
     return x ^ (x >> _S31)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def stream_key(seed, episode, dof, purpose):
     """uint64 key of the stream for (seed, episode index, DOF index, purpose); all non-negative ints."""
     x = mix64(np.uint64(seed) ^ _GOLDEN)
@@ -46,18 +46,18 @@ def stream_key(seed, episode, dof, purpose):
     return mix64(x + np.uint64(purpose))
 
 
-@njit(inline="always", cache=True)
+@njit(inline="always", cache=True, error_model="numpy")
 def _draw(key, counter):
     return mix64(np.uint64(key) + (np.uint64(counter) + np.uint64(1)) * _GOLDEN)
 
 
-@njit(inline="always", cache=True)
+@njit(inline="always", cache=True, error_model="numpy")
 def uniform(key, counter):
     """float64 uniform in [0, 1) with 53 random bits."""
     return np.float64(_draw(key, counter) >> _S11) * _TWO_M53
 
 
-@njit(inline="always", cache=True)
+@njit(inline="always", cache=True, error_model="numpy")
 def uniform_pair(key, counter):
     """Two float32 uniforms from one draw: the first in (0, 1), the second in [0, 1), 24 bits each."""
     z = _draw(key, counter)
@@ -66,7 +66,7 @@ def uniform_pair(key, counter):
     return u_open, u
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, error_model="numpy")
 def fill_normals(key, counter0, z1, z2, scratch):
     """Fill float32 arrays z1, z2 (N,) with standard normals from draws counter0 .. counter0+N-1 of `key`.
 

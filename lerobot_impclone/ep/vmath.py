@@ -17,7 +17,7 @@ _MANT = np.int32(0x7FFFFF)
 _ONE_BITS = np.int32(0x3F800000)
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, error_model="numpy")
 def log_inplace(x, exponent):
     """x <- ln(x) for positive normal float32 x (N,); exponent is float32 scratch (N,)."""
     bits = x.view(np.int32)
@@ -34,7 +34,7 @@ def log_inplace(x, exponent):
         x[i] = np.float32(2.0) * s * series + exponent[i] * _LN2
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, error_model="numpy")
 def exp_inplace(x, scale_bits):
     """x <- exp(x) for float32 x <= 0 (N,) (x < -87 gives exp(-87)); scale_bits is int32 scratch (N,)."""
     for i in range(x.size):
@@ -53,7 +53,7 @@ def exp_inplace(x, scale_bits):
         x[i] *= scale[i]
 
 
-@njit(inline="always", cache=True, fastmath=True)
+@njit(inline="always", cache=True, fastmath=True, error_model="numpy")
 def sincos_turns(u):
     """(sin 2 pi u, cos 2 pi u) for float32 u in [0, 1), by folding to [-pi/2, pi/2] and Taylor polynomials."""
     x = np.float32(2.0) * _PI * (u - np.float32(0.5))  # in [-pi, pi); sin/cos(2 pi u) = -sin/cos(x)
