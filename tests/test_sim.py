@@ -28,9 +28,9 @@ def press_pose(depth):
     return np.append(arm, 0.05)
 
 
-def settle(mode, target, seconds=1.6, kp_scale=1.0):
+def settle(mode, target, seconds=1.6, kp_scale=1.0, ep_injection="hand"):
     """Ramp the command from home to target over half the run, hold, return time-averaged states (last 0.2 s)."""
-    sim = BilateralSim(SimConfig(kp_scale=kp_scale), seed=0)
+    sim = BilateralSim(SimConfig(kp_scale=kp_scale, ep_injection=ep_injection), seed=0)
     home, n, rows = home_pose(), int(seconds / 0.002), []
     zero = np.zeros(8)
     for k in range(n):
@@ -119,8 +119,23 @@ def test_replay_spring_scales_with_kp():
 
 
 def test_ep_execution_is_a_spring_k_eq_around_theta_eq():
+    """Default injection: tau_human_est acts where the hand did, so the pair settles as in a demonstration."""
     target = press_pose(0.06)
-    s = settle("ep", target)
+    s = settle("ep", target, seconds=3.0)
+    assert s["force"] > 0.5
+    tau_human = K_PRESS * (target - s["theta_l"])
+    np.testing.assert_allclose(s["theta_l"], s["theta_f"], atol=0.003)  # no leader-follower offset
+    np.testing.assert_allclose(s["tau_l"] + s["tau_f"], 0.0, atol=0.03)  # the follower presses with what the leader feels
+    # which is the reconstructed hand torque, up to the RFOB's deliberately wrong gravity model (+4 % mass)
+    np.testing.assert_allclose(s["tau_l"][[1, 3]], tau_human[[1, 3]], rtol=0.15)
+    demo = settle("demo", target, seconds=3.0)
+    assert s["force"] == pytest.approx(demo["force"], rel=0.2)  # same theta_eq, K: the demonstration's force
+
+
+def test_ep_execution_reference_injection_is_a_series_spring():
+    """The paper's law read literally: tau_human_est in the leader's tau_ref alone."""
+    target = press_pose(0.06)
+    s = settle("ep", target, ep_injection="reference")
     assert s["force"] > 0.5
     # unheld leader: tau_human_est + Kf (tau_l + tau_f) = 0 at rest, i.e. the follower presses with K_eq (theta_eq - theta_l)
     tau_human = K_PRESS * (target - s["theta_l"])

@@ -5,7 +5,8 @@ One model holds the leader and the follower (scene.py). Every control tick (cont
 1. a mode computes the reference torques tau_ref (8,) per arm from the last sensed states:
    - demonstration (tick_demo): 4ch law on both arms; the operator's torque acts on the leader physically
      (qfrc_applied), the controller never sees it except through the RFOB;
-   - EP execution (tick_ep): 4ch law on both arms, plus tau_human_est(theta_eq, K_eq) on the leader;
+   - EP execution (tick_ep): 4ch law on both arms, plus tau_human_est(theta_eq, K_eq) on the leader, applied where
+     the operator's hand acted (cfg.ep_injection = "hand") or added to the leader's tau_ref ("reference");
    - trajectory replay (tick_trajectory): follower-only Motion Copy of recorded leader [theta, omega, tau_hat] with
      Kp scaled by cfg.kp_scale; the leader is held at its pose by the DOB alone (tau_ref = 0);
 2. motor torque = tau_ref + tau_dis_hat (DOB compensation), clipped to the servo stall torque (ctrlrange);
@@ -20,9 +21,12 @@ inside the position loop's bandwidth, RFOB slower to smooth the force channel, w
     DOB                                 g_d = 2 pi 20 Hz
     RFOB                                g_r = 2 pi 10 Hz   (recorded tau_hat lags the true torque by ~1 / g_r = 16 ms)
 
-EP execution follows the paper's asymmetric law: tau_human_est enters the leader's tau_ref alone, so at rest the
-follower presses with -tau_hat_f = tau_human_est + tau_hat_l (tau_hat_l ~ 0, the leader is unheld) and the leader
-leads the follower by tau_human_est / (J Kp): the stiffness K_eq acts in series with the position loop's J Kp.
+EP execution, cfg.ep_injection = "hand" (default): tau_human_est acts on the leader's joints like the operator's
+torque did (the leader's motor emulating the hand outside the DOB's input), so at rest theta_l = theta_f, the RFOB
+reads tau_hat_l = tau_human_est and the follower presses with -tau_hat_f = tau_human_est: a spring K_eq around theta_eq.
+"reference": the paper's leader law literally, tau_human_est in the leader's tau_ref alone; at rest the follower
+presses with -tau_hat_f = tau_human_est + tau_hat_l (tau_hat_l ~ 0, the leader is unheld) and the leader leads the
+follower by tau_human_est / (J Kp): the stiffness K_eq acts in series with the position loop's J Kp.
 
 Joint order per arm: J1..J7, gripper (constants.JOINTS); the gripper is finger_a's joint, finger_b follows it through
 an equality constraint and its torques are lumped onto the gripper DOF.
@@ -41,6 +45,7 @@ from lerobot_impclone.control import (
     replay,
     tau_human_est,
 )
+from lerobot_impclone.control.human_torque import D_EQ_ARRAY
 from lerobot_impclone.sim.config import SimConfig
 from lerobot_impclone.sim.identified_model import IdentifiedModel
 from lerobot_impclone.sim.scene import ARM_JOINTS, build_spec, home_pose
@@ -146,11 +151,19 @@ class BilateralSim:
         self._step(tau_h)
 
     def tick_ep(self, theta_eq: np.ndarray, k_eq: np.ndarray) -> None:
-        """One tick of autonomous EP execution: the leader adds tau_human_est(theta_eq (8,) rad, k_eq (8,) Nm/rad)."""
+        """One tick of autonomous EP execution: the leader adds tau_human_est(theta_eq (8,) rad, k_eq (8,) Nm/rad).
+
+        Where it enters follows cfg.ep_injection (module docstring); its damping is D_eq + cfg.ep_damping_mu K_eq.
+        """
         self._four_channel()
         n = N_JOINTS
-        self._tau_ref[:n] += tau_human_est(theta_eq, k_eq, self._theta[:n], self._velocity.omega[:n])
-        self._step(None)
+        d_eq = D_EQ_ARRAY + self.cfg.ep_damping_mu * k_eq
+        tau_h = tau_human_est(theta_eq, k_eq, self._theta[:n], self._velocity.omega[:n], d_eq)
+        if self.cfg.ep_injection == "reference":
+            self._tau_ref[:n] += tau_h
+            self._step(None)
+        else:
+            self._step(tau_h)
 
     def tick_trajectory(self, theta_cmd: np.ndarray, omega_cmd: np.ndarray, tau_cmd: np.ndarray) -> None:
         """One tick of follower-only replay of leader references theta_cmd rad, omega_cmd rad/s, tau_cmd Nm (each (8,)).

@@ -37,12 +37,13 @@ amplitude ~1.5 mrad each) and a slow 0.2-0.5 Hz drift (amplitude ~5 mrad) added 
 import numpy as np
 
 from lerobot_impclone.constants import N_JOINTS
+from lerobot_impclone.sim.config import HAND_DAMPING_MU
 from lerobot_impclone.sim.kinematics import forward_kinematics, jacobian, solve_ik, tool_down_rotation
 from lerobot_impclone.sim.scene import BOARD_HEIGHT, BOARD_X, CLEANER_FACE, home_pose
 
 K_MOVE = np.array([2.0, 3.0, 1.0, 2.0, 0.5, 0.8, 0.3, 0.3])  # Nm/rad
 K_PRESS = np.array([2.5, 8.0, 1.0, 6.0, 0.5, 2.0, 0.3, 0.3])  # Nm/rad
-MU = 0.2  # s, D_h = MU K_h
+MU = HAND_DAMPING_MU  # s, D_h = MU K_h
 PRESS_DEPTH = 0.06  # m, equilibrium of the cleaner face below the board surface
 HOVER = 0.05  # m, approach height above the board
 WIPE_AMPLITUDE = 0.25  # rad, J1 sweep amplitude (~7.5 cm at the board)
