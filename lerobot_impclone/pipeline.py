@@ -1,0 +1,150 @@
+"""The small end-to-end sim pipeline: wiping demos -> EP dataset -> Motion Copy replays at other board heights.
+
+1. Record `n_demos` wiping demonstrations with the virtual EP operator at the nominal board height (500 Hz), and
+   write them as a LeRobot dataset.
+2. Annotate it with the particle filter (action = [θ_eq, K_eq]).
+3. Replay demonstration 0 on the simulated pair at each board offset, twice: the EP action through the leader's
+   human-torque reconstruction (Impedance Cloning), and the trajectory [θ, ω, τ̂] through the follower's
+   fixed-impedance loop (Motion Copy baseline).
+4. Report F_avg over the wiping phase's contact window for each (method, offset) beside the demonstration's, as a
+   printed table, a CSV and a PNG.
+
+Whatever the physics gives is reported; the sim parameters are fixed in `lerobot_impclone.sim` before comparing.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from lerobot_impclone.constants import ACTION, N_JOINTS
+
+METHODS = ("demo", "ep", "trajectory")
+
+
+@dataclass(frozen=True)
+class ReplayResult:
+    """One replay: method ("ep" or "trajectory"), board offset (m), tool-board normal force (T,) N, F_avg N."""
+
+    method: str
+    board_offset: float
+    contact_force: np.ndarray
+    f_avg: float
+
+
+def replay(sim, method: str, actions: np.ndarray, seed: int) -> np.ndarray:
+    """Replay `actions` (T, 16) EP or (T, 24) trajectory, one per 2 ms tick, from the demo's initial state.
+
+    Returns the true tool-board normal force per tick, (T,) N.
+    """
+    n = N_JOINTS
+    sim.reset(seed=seed)
+    force = np.empty(len(actions))
+    for t, a in enumerate(actions):
+        if method == "ep":
+            sim.tick_ep(a[:n], a[n:])
+        elif method == "trajectory":
+            sim.tick_trajectory(a[:n], a[n : 2 * n], a[2 * n :])
+        else:
+            raise ValueError(f"method must be 'ep' or 'trajectory', got {method!r}")
+        force[t] = sim.contact_force()
+    return force
+
+
+def _episode_column(dataset, key: str, episode: int) -> np.ndarray:
+    ep = dataset.meta.episodes[episode]
+    lo, hi = ep["dataset_from_index"], ep["dataset_to_index"]
+    return np.stack(dataset.hf_dataset.with_format("numpy")[key][lo:hi])
+
+
+def run_sim_pipeline(
+    out: Path,
+    n_demos: int = 2,
+    offsets: tuple[float, ...] = (-0.06, 0.0, 0.06),
+    n_particles: int = 1000,
+    seed: int = 0,
+    duration: float | None = None,
+) -> list[ReplayResult]:
+    """Run steps 1-4 (module docstring) under `out`; returns one result per (method, offset) plus the demo's."""
+    from lerobot_impclone.datasets.annotate import annotate_dataset
+    from lerobot_impclone.datasets.demos import write_demo_dataset
+    from lerobot_impclone.ep import PFConfig
+    from lerobot_impclone.metrics.force import f_avg
+    from lerobot_impclone.sim import BilateralSim, SimConfig, WipeOperator, record_demo
+
+    sim = BilateralSim(SimConfig(task="wipe", board_offset=0.0), seed=seed)
+    episodes = []
+    for i in range(n_demos):
+        sim.reset(seed=seed + i)
+        op = WipeOperator(seed=seed + i) if duration is None else WipeOperator(seed=seed + i, duration=duration)
+        episodes.append(record_demo(sim, op, reset=False))
+    settings = {"task": "wipe", "board_offset": 0.0, "seeds": [seed + i for i in range(n_demos)]}
+    demos = write_demo_dataset(episodes, "local/wipe_demos", out / "wipe_demos", sim_settings=settings,
+                               overwrite=True)
+    ep_ds = annotate_dataset("local/wipe_demos", "local/wipe_demos_ep", src_root=demos.root,
+                             dst_root=out / "wipe_demos_ep", config=PFConfig(n_particles=n_particles), seed=seed,
+                             overwrite=True)
+
+    demo0 = episodes[0]
+    phase = np.asarray(demo0["phase"])
+    actions = {"ep": _episode_column(ep_ds, ACTION, 0), "trajectory": _episode_column(demos, ACTION, 0)}
+    results = [ReplayResult("demo", 0.0, np.asarray(demo0["contact_force"]),
+                            f_avg(np.asarray(demo0["contact_force"]), phase=phase))]
+    for offset in offsets:
+        sim = BilateralSim(SimConfig(task="wipe", board_offset=offset), seed=seed)
+        for method in ("ep", "trajectory"):
+            force = replay(sim, method, actions[method], seed=seed)
+            results.append(ReplayResult(method, offset, force, f_avg(force, phase=phase)))
+    _report(results, out)
+    return results
+
+
+def _report(results: list[ReplayResult], out: Path) -> None:
+    demo = results[0]
+    rows = [(r.method, r.board_offset, r.f_avg) for r in results]
+    with open(out / "wipe_replay.csv", "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["method", "board_offset_m", "f_avg_N"])
+        writer.writerows(rows)
+    print(f"\nF_avg over the wiping contact window (demonstration at 0 cm: {demo.f_avg:.2f} N)")
+    offsets = sorted({r.board_offset for r in results[1:]})
+    print(f"{'offset [cm]':>12s} " + " ".join(f"{m:>12s}" for m in ("ep", "trajectory")))
+    for off in offsets:
+        vals = {r.method: r.f_avg for r in results[1:] if r.board_offset == off}
+        print(f"{off * 100:12.1f} " + " ".join(f"{vals[m]:12.2f}" for m in ("ep", "trajectory")))
+    _plot(results, out / "wipe_replay.png")
+    print(f"table: {out / 'wipe_replay.csv'}\nplot: {out / 'wipe_replay.png'}")
+
+
+def _plot(results: list[ReplayResult], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    demo, replays = results[0], results[1:]
+    fig, (ax_f, ax_t) = plt.subplots(1, 2, figsize=(12, 4.2))
+    for method, style in (("ep", "o-C1"), ("trajectory", "s-C0")):
+        rs = sorted((r for r in replays if r.method == method), key=lambda r: r.board_offset)
+        label = "EP replay [θ_eq, K_eq]" if method == "ep" else "trajectory replay [θ, ω, τ]"
+        ax_f.plot([r.board_offset * 100 for r in rs], [r.f_avg for r in rs], style, label=label)
+    ax_f.axhline(demo.f_avg, color="k", ls="--", lw=1, label="demonstration (0 cm)")
+    ax_f.set_xlabel("board offset [cm]")
+    ax_f.set_ylabel("F_avg [N]")
+    ax_f.legend()
+    ax_f.set_title("Motion Copy replay of demo 0 vs board height")
+    t = np.arange(len(demo.contact_force)) * 0.002
+    ax_t.plot(t, demo.contact_force, "k", lw=1, label="demonstration, 0 cm")
+    for r in replays:
+        if r.board_offset == min(x.board_offset for x in replays):
+            ax_t.plot(t[: len(r.contact_force)], r.contact_force, lw=0.8,
+                      label=f"{r.method} replay, {r.board_offset * 100:+.0f} cm")
+    ax_t.set_xlabel("time [s]")
+    ax_t.set_ylabel("tool-board normal force [N]")
+    ax_t.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
