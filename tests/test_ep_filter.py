@@ -130,7 +130,7 @@ def test_vmath_matches_numpy():
     y = x.copy()
     vmath.log_inplace(y, np.empty_like(y))
     np.testing.assert_allclose(y, np.log(x.astype(np.float64)), rtol=0, atol=3e-6)
-    x = np.linspace(-80.0, 0.0, 10_001).astype(np.float32)
+    x = np.linspace(-80.0, 5.0, 10_001).astype(np.float32)
     y = x.copy()
     vmath.exp_inplace(y, np.empty(x.size, np.int32))
     np.testing.assert_allclose(y, np.exp(x.astype(np.float64)), rtol=3e-6)

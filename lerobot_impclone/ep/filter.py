@@ -109,7 +109,7 @@ def _run_filter(theta, tau, out, start, d, keys, n, p, scheme, truncation):
         ess = s * s / s_ww
         out[4, row, d] = ess
         if resample_now and (truncation != 2 or ess < p[10] * n):
-            resample(w.astype(np.float64) / s, scheme, key_res, t * n, ancestors)
+            resample(w.astype(np.float64) / s, scheme, key_res, t * (n + 1), ancestors)  # <= n + 1 draws
             k[:] = k[ancestors]
             eq[:] = eq[ancestors]
             logw[:] = 0.0

@@ -36,7 +36,7 @@ def log_inplace(x, exponent):
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def exp_inplace(x, scale_bits):
-    """x <- exp(x) for float32 x <= 0 (N,) (x < -87 gives exp(-87)); scale_bits is int32 scratch (N,)."""
+    """x <- exp(x) for float32 x (N,) in [-87, 88] (x < -87 gives exp(-87)); scale_bits is int32 scratch (N,)."""
     for i in range(x.size):
         xi = max(x[i], _EXP_MIN)
         n = np.floor(xi * _LOG2E + np.float32(0.5))
