@@ -88,3 +88,22 @@ def test_synthetic_wall_holds_contact_and_is_seeded():
     assert np.mean(a.tau[0, c, 1] > 0) > 0.95
     with pytest.raises(ValueError, match="wall_dofs"):
         make_synthetic_episodes(n_dof=3, wall_dofs=(3,))
+
+
+def test_estimator_modules_import_only_numpy_numba_and_stdlib():
+    """The EP estimator and DTW metric must stay usable without torch, LeRobot or gymnasium."""
+    import ast
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "lerobot_impclone"
+    allowed = {"numpy", "numba", "dtaidistance", "dataclasses", "statistics", "time", "math"}
+    files = sorted((root / "ep").glob("*.py")) + [root / "metrics" / "__init__.py", root / "metrics" / "dtw.py"]
+    for path in files:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                names = [node.module]
+            else:
+                continue
+            assert {n.split(".")[0] for n in names} <= allowed, (path.name, names)
