@@ -20,12 +20,13 @@ def test_hand_computed_path_and_rmse():
     r, s = np.array([0.0, 1.0, 2.0]), np.array([0.0, 2.0])
     # Both optimal paths cost 1 over L = 3 pairs; dtaidistance returns this one (the tie-break we document).
     assert [tuple(p) for p in dtw.warping_path(r, s)] == [(0, 0), (1, 0), (2, 1)]
-    assert dtw_rmse(s, r) == pytest.approx(np.sqrt(1 / 3))
+    assert dtw_rmse(s, r, resample=False) == pytest.approx(np.sqrt(1 / 3))
+    assert dtw_rmse(s, r) == 0.0  # resampled to length 3, s becomes [0, 1, 2]
 
 
 def test_constant_offset_and_sign_flip():
     r = np.full(5, 2.0)
-    assert dtw_rmse(r + 0.5, r) == pytest.approx(0.5)
+    assert dtw_rmse(np.full(9, 2.5), r) == pytest.approx(0.5)
     follower = -np.array([0.0, 1.0, 3.0, 1.0])
     leader_reference = np.array([0.0, 1.0, 3.0, 1.0])
     assert dtw_rmse(follower, leader_reference, flip_reference_sign=True) == 0.0

@@ -36,11 +36,11 @@ def reference_trajectory(trajectories, n: int = N_REFERENCE) -> np.ndarray:
     return np.mean([resample_linear(x, n) for x in trajectories], axis=0)
 
 
-def dtw_rmse(test, reference, flip_reference_sign: bool = False) -> np.ndarray:
+def dtw_rmse(test, reference, flip_reference_sign: bool = False, resample: bool = True) -> np.ndarray:
     """DTW-RMSE per joint of `test` (T, D) or (T,) against `reference` (N, D) or (N,); returns (D,) or a float.
 
-    Units are those of the inputs (Nm for torques). The test trajectory is used as given (resample it first with
-    `resample_linear` to follow the paper, which compares two N = 500 series).
+    Units are those of the inputs (Nm for torques). resample: first resample the test trajectory linearly to the
+    reference's length N, as the paper compares two series of length N; False uses it as given.
     """
     from dtaidistance import dtw  # C extension; imported here to keep `lerobot_impclone.metrics` light
 
@@ -50,7 +50,9 @@ def dtw_rmse(test, reference, flip_reference_sign: bool = False) -> np.ndarray:
     if s.ndim != r.ndim or s.ndim not in (1, 2) or (s.ndim == 2 and s.shape[1] != r.shape[1]):
         raise ValueError(f"test shape {s.shape} and reference shape {r.shape} must both be (T,) or (T, D), same D")
     if s.ndim == 1:
-        return float(dtw_rmse(s[:, None], r[:, None])[0])
+        return float(dtw_rmse(s[:, None], r[:, None], resample=resample)[0])
+    if resample:
+        s = resample_linear(s, r.shape[0])
     out = np.empty(s.shape[1])
     for d in range(s.shape[1]):
         path = np.asarray(dtw.warping_path(r[:, d], s[:, d]))  # pairs (i into reference, j into test)
