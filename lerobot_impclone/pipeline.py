@@ -2,7 +2,8 @@
 
 1. Record `n_demos` wiping demonstrations with the virtual EP operator at the nominal board height (500 Hz), and
    write them as a LeRobot dataset.
-2. Annotate it with the particle filter (action = [θ_eq, K_eq]).
+2. Annotate it with the particle filter (action = [θ_eq, K_eq]) and score the estimate against the operator's known
+   K_h, θ_h_eq over the wiping phase (printed table, PNG).
 3. Replay demonstration 0 on the simulated pair at each board offset, twice: the EP action through the leader's
    human-torque reconstruction (Impedance Cloning), and the trajectory [θ, ω, τ̂] through the follower's
    fixed-impedance loop (Motion Copy baseline).
@@ -66,7 +67,7 @@ def run_sim_pipeline(
     offsets: tuple[float, ...] = (-0.06, 0.0, 0.06),
     n_particles: int = 1000,
     seed: int = 0,
-    duration: float | None = None,
+    duration: float = 15.0,
 ) -> list[ReplayResult]:
     """Run steps 1-4 (module docstring) under `out`; returns one result per (method, offset) plus the demo's."""
     from lerobot_impclone.datasets.annotate import annotate_dataset
@@ -79,8 +80,7 @@ def run_sim_pipeline(
     episodes = []
     for i in range(n_demos):
         sim.reset(seed=seed + i)
-        op = WipeOperator(seed=seed + i) if duration is None else WipeOperator(seed=seed + i, duration=duration)
-        episodes.append(record_demo(sim, op, reset=False))
+        episodes.append(record_demo(sim, WipeOperator(seed=seed + i, duration=duration), reset=False))
     settings = {"task": "wipe", "board_offset": 0.0, "seeds": [seed + i for i in range(n_demos)]}
     demos = write_demo_dataset(episodes, "local/wipe_demos", out / "wipe_demos", sim_settings=settings,
                                overwrite=True)
@@ -88,6 +88,7 @@ def run_sim_pipeline(
                              dst_root=out / "wipe_demos_ep", config=PFConfig(n_particles=n_particles), seed=seed,
                              overwrite=True)
 
+    _report_recovery(episodes, ep_ds, out)
     demo0 = episodes[0]
     phase = np.asarray(demo0["phase"])
     actions = {"ep": _episode_column(ep_ds, ACTION, 0), "trajectory": _episode_column(demos, ACTION, 0)}
@@ -100,6 +101,25 @@ def run_sim_pipeline(
             results.append(ReplayResult(method, offset, force, f_avg(force, phase=phase)))
     _report(results, out)
     return results
+
+
+def _report_recovery(episodes: list[dict], ep_ds, out: Path) -> None:
+    """Print and plot the PF estimate against the operator's truth over the wiping phase of every demo."""
+    from lerobot_impclone.metrics.force import WIPE_PHASE
+    from lerobot_impclone.recovery import plot_recovery, recovery_table
+
+    n = N_JOINTS
+    action = np.stack([_episode_column(ep_ds, ACTION, e) for e in range(len(episodes))])
+    stack = {key: np.stack([ep[key] for ep in episodes]) for key in
+             ("truth_k", "truth_theta_eq", "leader_theta", "leader_tau", "phase")}
+    lines, _ = recovery_table(action[..., n:], action[..., :n], stack["truth_k"], stack["truth_theta_eq"],
+                              stack["leader_theta"], stack["leader_tau"], stack["phase"] == WIPE_PHASE)
+    print("\nEP estimate vs the virtual operator's K_h, θ_h_eq (wiping phase of every demo):")
+    print("\n".join(lines))
+    png = out / "wipe_ep_recovery.png"
+    plot_recovery(action[..., n:], action[..., :n], stack["truth_k"], stack["truth_theta_eq"], stack["leader_theta"],
+                  png, title="Wiping demo 0: PF estimate vs the virtual operator's truth")
+    print(f"plot: {png}")
 
 
 def _report(results: list[ReplayResult], out: Path) -> None:
@@ -127,10 +147,11 @@ def _plot(results: list[ReplayResult], path: Path) -> None:
 
     demo, replays = results[0], results[1:]
     fig, (ax_f, ax_t) = plt.subplots(1, 2, figsize=(12, 4.2))
-    for method, style in (("ep", "o-C1"), ("trajectory", "s-C0")):
+    colors = {"ep": "C1", "trajectory": "C0"}
+    for method, style in (("ep", "o-"), ("trajectory", "s-")):
         rs = sorted((r for r in replays if r.method == method), key=lambda r: r.board_offset)
         label = "EP replay [θ_eq, K_eq]" if method == "ep" else "trajectory replay [θ, ω, τ]"
-        ax_f.plot([r.board_offset * 100 for r in rs], [r.f_avg for r in rs], style, label=label)
+        ax_f.plot([r.board_offset * 100 for r in rs], [r.f_avg for r in rs], style, color=colors[method], label=label)
     ax_f.axhline(demo.f_avg, color="k", ls="--", lw=1, label="demonstration (0 cm)")
     ax_f.set_xlabel("board offset [cm]")
     ax_f.set_ylabel("F_avg [N]")
@@ -140,7 +161,7 @@ def _plot(results: list[ReplayResult], path: Path) -> None:
     ax_t.plot(t, demo.contact_force, "k", lw=1, label="demonstration, 0 cm")
     for r in replays:
         if r.board_offset == min(x.board_offset for x in replays):
-            ax_t.plot(t[: len(r.contact_force)], r.contact_force, lw=0.8,
+            ax_t.plot(t[: len(r.contact_force)], r.contact_force, lw=0.8, color=colors[r.method],
                       label=f"{r.method} replay, {r.board_offset * 100:+.0f} cm")
     ax_t.set_xlabel("time [s]")
     ax_t.set_ylabel("tool-board normal force [N]")
