@@ -37,7 +37,7 @@ class EpisodeMetrics:
 
 def load_policy(path: str | Path, device: str = "cpu"):
     """A saved policy (e.g. `outputs/train/run/checkpoints/last/pretrained_model`) with its saved processors."""
-    import lerobot_impclone  # noqa: F401  (registers our policy types before the config is parsed)
+    import lerobot_impclone.plugin  # noqa: F401  (registers our policy types before the config is parsed)
     from lerobot.configs.policies import PreTrainedConfig
     from lerobot.policies.factory import get_policy_class, make_pre_post_processors
 

@@ -1,1 +1,1 @@
-import lerobot_impclone  # noqa: F401  (LeRobot's prefix discovery imports this name; registration lives there)
+import lerobot_impclone.plugin  # noqa: F401  (LeRobot's prefix discovery imports this name; registration lives there)

@@ -11,7 +11,7 @@ from lerobot.datasets.factory import resolve_delta_timestamps
 from lerobot.policies.factory import get_policy_class, make_policy, make_pre_post_processors
 from lerobot.utils.constants import ACTION, OBS_STATE
 
-import lerobot_impclone  # noqa: F401  (registers the policies)
+import lerobot_impclone.plugin  # noqa: F401  (registers the policies)
 from lerobot_impclone.policies import ILBiTConfig, MambaBilateralConfig, MotionCopyConfig
 from lerobot_impclone.policies.common import log_space_stats
 from policy_data import make_dataset

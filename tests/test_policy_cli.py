@@ -10,7 +10,7 @@ import torch
 from lerobot.policies.factory import get_policy_class, make_pre_post_processors
 from lerobot.utils.constants import OBS_STATE
 
-import lerobot_impclone  # noqa: F401
+import lerobot_impclone.plugin  # noqa: F401
 from policy_data import make_dataset
 
 REPO = Path(__file__).resolve().parents[1]

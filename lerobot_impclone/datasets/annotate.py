@@ -19,8 +19,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import logging
-import os
-import shutil
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,6 +28,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from lerobot_impclone.constants import ACTION, EP_ESS, EP_K_STD, EP_SOURCE_ACTION, EP_THETA_EQ_STD, names
+from lerobot_impclone.datasets.staging import staged_dir
 from lerobot_impclone.ep import PFConfig, estimate_ep
 
 META_FILE = "meta/impclone_ep.json"
@@ -148,18 +148,6 @@ def _feature(shape: int, entry_names: list[str]) -> dict:
     return {"dtype": "float32", "shape": (shape,), "names": entry_names}
 
 
-def _move_into_place(built: Path, dst: Path, overwrite: bool) -> None:
-    if dst.exists():
-        if not overwrite:
-            raise FileExistsError(f"{dst} exists; pass overwrite=True (--overwrite) to replace it")
-        old = dst.with_name(f".{dst.name}.old-{os.getpid()}")
-        os.replace(dst, old)
-        os.replace(built, dst)
-        shutil.rmtree(old)
-    else:
-        os.replace(built, dst)
-
-
 def annotate_dataset(
     src_repo_id: str,
     dst_repo_id: str,
@@ -187,8 +175,8 @@ def annotate_dataset(
     dst = Path(dst_root) if dst_root is not None else HF_LEROBOT_HOME / dst_repo_id
     if dst.resolve() == Path(src.root).resolve():
         raise AnnotationError("the destination is the source dataset; the source is never modified")
-    if dst.exists() and not overwrite:
-        raise FileExistsError(f"{dst} exists; pass overwrite=True (--overwrite) to replace it")
+    if dst.exists() and not overwrite:  # fail before the (long) estimation; staged_dir checks again
+        raise FileExistsError(f"{dst} already exists; pass overwrite=True (CLI: --overwrite) to replace it")
     _check_fps(src.meta.fps, config, fps_mismatch)
     if ACTION not in src.meta.features:
         raise AnnotationError(f"the source dataset has no '{ACTION}' feature to replace")
@@ -222,17 +210,14 @@ def annotate_dataset(
         2 * len(joints), [f"{j}.theta_eq" for j in joints] + [f"{j}.k_eq" for j in joints]
     )
 
-    dst.parent.mkdir(parents=True, exist_ok=True)
-    work = dst.with_name(f".{dst.name}.tmp-{os.getpid()}")
-    shutil.rmtree(work, ignore_errors=True)
-    try:
+    with staged_dir(dst, overwrite) as work, tempfile.TemporaryDirectory(dir=dst.parent, prefix=".stage-") as stage:
         # LeRobot refuses to add a feature that exists, so: drop `action` (keeping it as ep.source_action), then add
         # the new `action`. dataset_tools writes array values in the same file order as `_read_frames`.
-        stage = modify_features(
-            src, add_features=first_pass, remove_features=ACTION, output_dir=work / "stage", repo_id=dst_repo_id
+        staged = modify_features(
+            src, add_features=first_pass, remove_features=ACTION, output_dir=Path(stage) / "ds", repo_id=dst_repo_id
         )
         built = modify_features(
-            stage, add_features={ACTION: (action, action_feature)}, output_dir=work / "out", repo_id=dst_repo_id
+            staged, add_features={ACTION: (action, action_feature)}, output_dir=work, repo_id=dst_repo_id
         )
         recompute_stats(built)
         meta = {
@@ -245,10 +230,7 @@ def annotate_dataset(
             "episode_streams": "estimate_ep(..., seed=seed, first_episode_index=episode_index)",
             "mean_ess": {j: float(np.mean([e.ess[:, d].mean() for e in estimates])) for d, j in enumerate(joints)},
         }
-        (work / "out" / META_FILE).write_text(json.dumps(meta, indent=2))
-        _move_into_place(work / "out", dst, overwrite)
-    finally:
-        shutil.rmtree(work, ignore_errors=True)
+        (work / META_FILE).write_text(json.dumps(meta, indent=2))
 
     result = LeRobotDataset(dst_repo_id, root=dst)
     if push_to_hub:

@@ -21,8 +21,6 @@ read it back with `load_sim_settings(dataset)`.
 from __future__ import annotations
 
 import json
-import shutil
-import uuid
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -40,6 +38,7 @@ from lerobot_impclone.constants import (
     TRUTH_THETA_EQ,
     names,
 )
+from lerobot_impclone.datasets.staging import staged_dir
 
 TRUTH_PHASE = "truth.phase"
 SIM_SETTINGS_FILE = "meta/impclone_sim.json"
@@ -104,20 +103,10 @@ def write_demo_dataset(
             `meta/impclone_sim.json`.
         overwrite: replace an existing `root` (only after the new dataset is complete); otherwise raise.
     """
-    root = Path(root)
-    if root.exists() and not overwrite:
-        raise FileExistsError(f"{root} already exists; pass overwrite=True (CLI: --overwrite) to replace it")
     if not episodes:
         raise ValueError("no episodes to write")
-    tmp_root = root.parent / f".{root.name}.tmp-{uuid.uuid4().hex[:8]}"
-    root.parent.mkdir(parents=True, exist_ok=True)
-    try:
+    with staged_dir(root, overwrite) as tmp_root:
         _build(episodes, repo_id, tmp_root, task, sim_settings or {})
-        if root.exists():
-            shutil.rmtree(root)
-        tmp_root.rename(root)
-    finally:
-        shutil.rmtree(tmp_root, ignore_errors=True)
     dataset = LeRobotDataset(repo_id, root=root)
     if push_to_hub:
         dataset.push_to_hub()
