@@ -123,6 +123,8 @@ def _report_recovery(episodes: list[dict], ep_ds, out: Path) -> None:
 
 
 def _report(results: list[ReplayResult], out: Path) -> None:
+    from lerobot_impclone.metrics.force import force_height_slope
+
     demo = results[0]
     rows = [(r.method, r.board_offset, r.f_avg) for r in results]
     with open(out / "wipe_replay.csv", "w", newline="") as fh:
@@ -135,6 +137,10 @@ def _report(results: list[ReplayResult], out: Path) -> None:
     for off in offsets:
         vals = {r.method: r.f_avg for r in results[1:] if r.board_offset == off}
         print(f"{off * 100:12.1f} " + " ".join(f"{vals[m]:12.2f}" for m in ("ep", "trajectory")))
+    if len(offsets) > 1:
+        slopes = [force_height_slope([r.board_offset for r in results[1:] if r.method == m],
+                                     [r.f_avg for r in results[1:] if r.method == m]) for m in ("ep", "trajectory")]
+        print(f"{'slope N/cm':>12s} " + " ".join(f"{v:12.3f}" for v in slopes))
     _plot(results, out / "wipe_replay.png")
     print(f"table: {out / 'wipe_replay.csv'}\nplot: {out / 'wipe_replay.png'}")
 
