@@ -1,16 +1,22 @@
-"""Tiny synthetic LeRobot v3 datasets with the DESIGN.md layout, for the policy tests (no simulator, no Hub).
+"""Tiny synthetic LeRobot v3 datasets with the DESIGN.md layout, and small policies trained on them, for the policy
+and evaluation tests (no simulator, no Hub).
 
 observation.state = follower [θ(8), ω(8), τ̂(8)]; action = the leader's trajectory [θ, ω, τ̂] (24-D, leading the
 follower by a few frames) or the EP action [θ_eq(8), K_eq(8)] with K in 0.05-5 Nm/rad, both smooth functions of
 the follower's recent state, so a small model can learn them in a few dozen steps.
 """
 
+import itertools
 from pathlib import Path
 
 import numpy as np
+import torch
 from lerobot.datasets import LeRobotDataset
+from lerobot.datasets.factory import resolve_delta_timestamps
+from lerobot.policies.factory import make_policy, make_pre_post_processors
 
 from lerobot_impclone.constants import ACTION, EP_ACTION_NAMES, FPS, N_JOINTS, OBS_STATE, TRAJECTORY_NAMES
+from lerobot_impclone.policies import ILBiTConfig, MambaBilateralConfig
 
 LEAD_FRAMES = 5  # the leader runs this many frames ahead of the follower
 
@@ -55,3 +61,55 @@ def make_dataset(
         dataset.save_episode()
     dataset.finalize()
     return LeRobotDataset(repo_id, root=root)
+
+
+SMALL_CONFIGS = {  # small windows keep the tests fast; the defaults are documented in the configs
+    "ilbit": lambda **kw: ILBiTConfig(**{"device": "cpu", "push_to_hub": False, "n_obs_steps": 4, "frame_stride": 2, **kw}),
+    "mamba_bilateral": lambda **kw: MambaBilateralConfig(
+        **{"device": "cpu", "push_to_hub": False, "sequence_length": 12, "frame_stride": 2, **kw}
+    ),
+}
+
+
+def build(policy_type: str, dataset: LeRobotDataset, **overrides):
+    """Policy, pre/post processors and the windowed dataset for a small `policy_type`, as lerobot-train builds them.
+
+    overrides: config fields (e.g. frame_stride=5) on top of SMALL_CONFIGS.
+    """
+    cfg = SMALL_CONFIGS[policy_type](**overrides)
+    windowed = LeRobotDataset(
+        dataset.repo_id, root=dataset.root, delta_timestamps=resolve_delta_timestamps(cfg, dataset.meta)
+    )
+    policy = make_policy(cfg, ds_meta=windowed.meta)
+    pre, post = make_pre_post_processors(cfg, dataset_stats=windowed.meta.stats)
+    return policy, pre, post, windowed
+
+
+def batches(windowed: LeRobotDataset, pre, n: int = 4, batch_size: int = 16) -> list[dict]:
+    """`n` preprocessed batches drawn with a fixed shuffle seed."""
+    loader = torch.utils.data.DataLoader(
+        windowed, batch_size=batch_size, shuffle=True, generator=torch.Generator().manual_seed(0)
+    )
+    return [pre(b) for b in itertools.islice(loader, n)]
+
+
+def train(policy, fixed_batches: list[dict], steps: int) -> dict:
+    """`steps` AdamW steps (the policy's preset) cycling over `fixed_batches`; returns the last info dict."""
+    optimizer = policy.config.get_optimizer_preset().build(policy.get_optim_params())
+    policy.train()
+    for batch in itertools.islice(itertools.cycle(fixed_batches), steps):
+        loss, info = policy.forward(batch)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+    return info
+
+
+def tiny_checkpoint(policy_type: str, dataset: LeRobotDataset, path: Path, steps: int = 5, **overrides) -> Path:
+    """Train a small policy a few steps and save it with its processors, as lerobot-train's pretrained_model."""
+    torch.manual_seed(0)
+    policy, pre, post, windowed = build(policy_type, dataset, **overrides)
+    train(policy, batches(windowed, pre, n=2), steps)
+    for part in (policy, pre, post):
+        part.save_pretrained(path)
+    return path

@@ -6,55 +6,20 @@ import pytest
 import torch
 from lerobot.configs.policies import PreTrainedConfig
 from lerobot.configs.types import FeatureType, PolicyFeature
-from lerobot.datasets import LeRobotDataset
-from lerobot.datasets.factory import resolve_delta_timestamps
 from lerobot.policies.factory import get_policy_class, make_policy, make_pre_post_processors
 from lerobot.utils.constants import ACTION, OBS_STATE
 
 import lerobot_impclone.plugin  # noqa: F401  (registers the policies)
 from lerobot_impclone.policies import ILBiTConfig, MambaBilateralConfig, MotionCopyConfig
 from lerobot_impclone.policies.common import log_space_stats
-from policy_data import make_dataset
+from policy_data import SMALL_CONFIGS, batches, build, make_dataset, train
 
 torch.set_num_threads(1)
-
-SMALL = {  # small windows keep the tests fast; the defaults are documented in the configs
-    "ilbit": lambda: ILBiTConfig(device="cpu", push_to_hub=False, n_obs_steps=4, frame_stride=2),
-    "mamba_bilateral": lambda: MambaBilateralConfig(device="cpu", push_to_hub=False, sequence_length=12, frame_stride=2),
-}
-
 
 @pytest.fixture(scope="module")
 def datasets(tmp_path_factory):
     root = tmp_path_factory.mktemp("policy_data")
     return {space: make_dataset(root / space, space, repo_id=f"local/{space}") for space in ("trajectory", "ep")}
-
-
-def build(policy_type, dataset):
-    """Policy, processors and the windowed dataset for `policy_type`, as lerobot-train builds them."""
-    cfg = SMALL[policy_type]()
-    windowed = LeRobotDataset(
-        dataset.repo_id, root=dataset.root, delta_timestamps=resolve_delta_timestamps(cfg, dataset.meta)
-    )
-    policy = make_policy(cfg, ds_meta=windowed.meta)
-    pre, post = make_pre_post_processors(cfg, dataset_stats=windowed.meta.stats)
-    return policy, pre, post, windowed
-
-
-def batches(windowed, pre, n=4, batch_size=16):
-    loader = torch.utils.data.DataLoader(windowed, batch_size=batch_size, shuffle=True, generator=torch.Generator().manual_seed(0))
-    return [pre(b) for b in itertools.islice(loader, n)]
-
-
-def train(policy, fixed_batches, steps):
-    optimizer = policy.config.get_optimizer_preset().build(policy.get_optim_params())
-    policy.train()
-    for batch in itertools.islice(itertools.cycle(fixed_batches), steps):
-        loss, info = policy.forward(batch)
-        optimizer.zero_grad()
-        loss.backward()
-        optimizer.step()
-    assert isinstance(info["mse"], float)
 
 
 def mean_loss(policy, fixed_batches):
@@ -71,7 +36,7 @@ def rollout(policy, pre, post, states):
 
 @pytest.mark.parametrize("policy_type", ["ilbit", "mamba_bilateral"])
 def test_config_round_trip(policy_type, tmp_path):
-    cfg = SMALL[policy_type]()
+    cfg = SMALL_CONFIGS[policy_type]()
     cfg.log_k_indices = [8, 9]
     cfg.save_pretrained(tmp_path)
     loaded = PreTrainedConfig.from_pretrained(tmp_path)
@@ -98,7 +63,7 @@ def test_loss_falls(policy_type, action_space, datasets):
     assert policy.config.log_k_indices == (list(range(8, 16)) if action_space == "ep" else [])
     fixed = batches(windowed, pre)
     before = mean_loss(policy, fixed)
-    train(policy, fixed, steps=60)
+    assert isinstance(train(policy, fixed, steps=60)["mse"], float)
     assert mean_loss(policy, fixed) < 0.5 * before
 
 
