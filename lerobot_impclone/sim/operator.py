@@ -82,12 +82,15 @@ class WipeOperator:
 
     seed: trial variation and tremor. duration: episode length, s. board_offset: the board height the operator
     sees, m (demonstrations are recorded at 0). theta_start: the leader pose at t = 0, (8,) rad (the sim's home).
+    k_press_scale: multiplies K_PRESS (the operator-stiffness sweep of the experiments); PRESS_DEPTH is kept, so the
+    pressing force grows with it.
     """
 
     def __init__(self, seed: int = 0, duration: float = 15.0, board_offset: float = 0.0,
-                 theta_start: np.ndarray | None = None):
+                 theta_start: np.ndarray | None = None, k_press_scale: float = 1.0):
         rng = np.random.default_rng(seed)
         self.duration = float(duration)
+        self.k_press = K_PRESS * float(k_press_scale)
         self.depth = PRESS_DEPTH * rng.uniform(0.85, 1.15)
         self.k_scale = np.exp(rng.normal(0.0, 0.1, N_JOINTS))
         self.amplitude = WIPE_AMPLITUDE * rng.uniform(0.9, 1.1)
@@ -117,7 +120,7 @@ class WipeOperator:
     def plan(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(K_h (8,) Nm/rad, theta_h_eq (8,) rad) at time t s, tremor included."""
         press = _min_jerk((t - self.t_descend + K_BLEND / 2) / K_BLEND) - _min_jerk((t - self.t_lift + K_BLEND / 2) / K_BLEND)
-        k_h = self.k_scale * (K_MOVE + press * (K_PRESS - K_MOVE))
+        k_h = self.k_scale * (K_MOVE + press * (self.k_press - K_MOVE))
         if t < self.t_descend:
             theta = self._blend(self.theta_start, self.theta_hover, t / self.t_descend)
         elif t < self.t_wipe:
