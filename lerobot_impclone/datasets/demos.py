@@ -24,6 +24,7 @@ import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+import datasets
 import numpy as np
 from lerobot.datasets import LeRobotDataset
 from tqdm import tqdm
@@ -113,18 +114,36 @@ def write_demo_dataset(
     return dataset
 
 
+def _episode_buffer(cols: dict[str, np.ndarray], episode_index: int, task: str) -> dict:
+    """A whole episode in the form `save_episode(episode_data=...)` takes (what `add_frame` would have built frame
+    by frame: 500 Hz episodes are long, and per-frame adds cost ~1 ms each). `index` and `task_index` are
+    placeholders that `save_episode` overwrites."""
+    n = len(cols[OBS_STATE])
+    return {
+        "size": n,
+        "task": [task] * n,
+        "episode_index": episode_index,
+        "index": np.zeros(n, dtype=np.int64),
+        "task_index": np.zeros(n, dtype=np.int64),
+        "frame_index": np.arange(n, dtype=np.int64),
+        "timestamp": (np.arange(n) / FPS).astype(np.float32),
+        **cols,
+    }
+
+
 def _build(episodes, repo_id: str, root: Path, task: str, sim_settings: Mapping) -> None:
     dataset = LeRobotDataset.create(
         repo_id, FPS, features=DEMO_FEATURES, root=root, robot_type=ROBOT_TYPE, use_videos=False
     )
+    bars = datasets.is_progress_bar_enabled()
+    datasets.disable_progress_bars()  # LeRobot maps every row through `datasets`; our bar counts episodes
     try:
         for ep in tqdm(episodes, desc="writing episodes", unit="ep"):
-            cols = episode_columns(ep)
-            for t in range(len(cols[OBS_STATE])):
-                dataset.add_frame({**{key: col[t] for key, col in cols.items()}, "task": task})
-            dataset.save_episode()
+            dataset.save_episode(episode_data=_episode_buffer(episode_columns(ep), dataset.meta.total_episodes, task))
     finally:
         dataset.finalize()
+        if bars:
+            datasets.enable_progress_bars()
     (root / SIM_SETTINGS_FILE).write_text(json.dumps(dict(sim_settings), indent=2, sort_keys=True))
 
 
