@@ -186,3 +186,20 @@ def test_cli_and_push_to_hub_up_to_the_network(source, tmp_path, monkeypatch):
     rc = cli_main(["--src-repo-id", "local/demos", "--src-root", str(source), "--dst-repo-id", "me/demos_ep",
                    "--dst-root", str(dst), "--no-progress"])
     assert rc == 2  # destination exists
+
+
+def test_the_ep_dataset_trains_with_lerobot_train(annotated, tmp_path):
+    """The transform's output is a dataset lerobot-train accepts as it is (no discovery flag, no conversion)."""
+    import os
+    import subprocess
+    import sys
+
+    ds, _ = annotated
+    cmd = [str(Path(sys.executable).with_name("lerobot-train")), "--policy.type=ilbit", "--policy.push_to_hub=false",
+           "--policy.n_obs_steps=2", f"--dataset.repo_id={ds.repo_id}", f"--dataset.root={ds.root}",
+           "--policy.device=cpu", "--steps=2", "--save_freq=2", "--batch_size=4", "--num_workers=0",
+           f"--output_dir={tmp_path / 'train'}"]
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "HF_HUB_OFFLINE": "1"}
+    result = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert (tmp_path / "train" / "checkpoints" / "last" / "pretrained_model" / "model.safetensors").exists()
