@@ -82,8 +82,9 @@ class WipeOperator:
 
     seed: trial variation and tremor. duration: episode length, s. board_offset: the board height the operator
     sees, m (demonstrations are recorded at 0). theta_start: the leader pose at t = 0, (8,) rad (the sim's home).
-    k_press_scale: multiplies K_PRESS (the operator-stiffness sweep of the experiments); PRESS_DEPTH is kept, so the
-    pressing force grows with it.
+    k_press_scale: s multiplies K_PRESS and divides PRESS_DEPTH (the operator-stiffness sweep of the experiments): a
+    stiffer, co-contracting operator whose press torque K_press depth, and so its pressing force, stays about the
+    same; the equilibrium sits nearer the surface. 1 (default) is the plan above.
     """
 
     def __init__(self, seed: int = 0, duration: float = 15.0, board_offset: float = 0.0,
@@ -91,7 +92,7 @@ class WipeOperator:
         rng = np.random.default_rng(seed)
         self.duration = float(duration)
         self.k_press = K_PRESS * float(k_press_scale)
-        self.depth = PRESS_DEPTH * rng.uniform(0.85, 1.15)
+        self.depth = PRESS_DEPTH / float(k_press_scale) * rng.uniform(0.85, 1.15)
         self.k_scale = np.exp(rng.normal(0.0, 0.1, N_JOINTS))
         self.amplitude = WIPE_AMPLITUDE * rng.uniform(0.9, 1.1)
         bounds = np.cumsum((0.0,) + PHASES) * self.duration
