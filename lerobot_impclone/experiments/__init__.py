@@ -1,0 +1,1 @@
+"""Reproductions of the paper's experiments on the simulated bilateral pair (scripts/exp*_*.py drive them)."""
