@@ -66,3 +66,44 @@ def test_operator_stiffness_sweep(tmp_path):
     assert md.count("| 0.5 |") >= 1 and md.count("| 4 |") >= 1
     assert len((tmp_path / "stiffness_sweep.csv").read_text().strip().splitlines()) == 1 + 2 * 2 * 3
     assert (tmp_path / "stiffness_sweep.png").stat().st_size > 0
+
+
+@pytest.fixture(scope="module")
+def estimation(tmp_path_factory):
+    from lerobot_impclone.experiments.estimation import run_estimation
+
+    out = tmp_path_factory.mktemp("exp1")
+    return out, run_estimation(out, n_demos=1, duration=8.0, n_particles=200, n_seeds=1, seed=0, progress=False)
+
+
+def test_estimation_table_pf_reconstructs_the_torque(estimation):
+    _, r = estimation
+    assert r.table_pf.nrmse.shape == (8,) and np.all(np.isfinite(r.table_pf.nrmse))
+    assert r.table_pf.nrmse_arm < 0.3
+    assert np.all((r.table_pf.ess > 0) & (r.table_pf.ess <= 200))
+    assert np.all(r.table_pf.mean_k > 0) and np.all(r.truth_k > 0)
+
+
+def test_estimation_excessive_pull_back_degrades_the_reconstruction(estimation):
+    from lerobot_impclone.experiments.estimation import BETAS, GAMMAS, band, k_ratio
+
+    _, r = estimation
+    assert len(r.grid) == 49
+    best = min(c.run.nrmse_arm for c in r.grid)
+    strongest = next(c for c in r.grid if c.gamma == GAMMAS[-1] and c.beta == BETAS[0])
+    assert strongest.run.nrmse_arm > 1.5 * best  # θ_eq pulled onto θ cannot explain the torque
+    inband = band(r.grid)
+    assert 1 <= len(inband) <= 49 and min(c.run.nrmse_arm for c in inband) == best
+    assert np.all(k_ratio(inband) <= k_ratio(r.grid)) and np.all(k_ratio(r.grid) >= 1)
+
+
+def test_estimation_outputs(estimation):
+    from lerobot_impclone.experiments.estimation import SENSITIVITY
+
+    out, r = estimation
+    assert set(r.sensitivity) == set(SENSITIVITY) and all(len(v) == 1 for v in r.sensitivity.values())
+    md = (out / "estimation.md").read_text()
+    assert "| torque NRMSE, Table pf (range-normalised) | 0.071 |" in md and "| γ \\ β |" in md
+    assert len((out / "estimation.csv").read_text().strip().splitlines()) == 1 + 49
+    for png in ("estimation_grid.png", "estimation_recovery.png"):
+        assert (out / png).stat().st_size > 0
