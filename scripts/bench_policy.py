@@ -50,6 +50,7 @@ def train_samples_per_s(policy, steps: int, batch_size: int) -> float:
         OBS_STATE: torch.randn(batch_size, t_obs, STATE_DIM),
         ACTION: torch.randn(batch_size, t_act, EP_DIM),
         "action_is_pad": torch.zeros(batch_size, t_act, dtype=torch.bool),
+        "timestamp": torch.rand(batch_size) * 15.0,  # s since the episode's start (the time input)
     }
     optimizer = cfg.get_optimizer_preset().build(policy.get_optim_params())
     policy.train()

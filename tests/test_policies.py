@@ -1,6 +1,7 @@
 """ILBiT, Mamba and Motion Copy: configs, training signal, save/load, recurrent = parallel, log-K processors."""
 
-import itertools
+import shutil
+from types import SimpleNamespace
 
 import pytest
 import torch
@@ -10,6 +11,7 @@ from lerobot.policies.factory import get_policy_class, make_policy, make_pre_pos
 from lerobot.utils.constants import ACTION, OBS_STATE
 
 import lerobot_impclone.plugin  # noqa: F401  (registers the policies)
+from lerobot_impclone.constants import CONTROL_DT
 from lerobot_impclone.policies import ILBiTConfig, MambaBilateralConfig, MotionCopyConfig
 from lerobot_impclone.policies.common import log_space_stats
 from policy_data import SMALL_CONFIGS, batches, build, make_dataset, train
@@ -91,8 +93,9 @@ def test_mamba_recurrent_step_equals_parallel_scan():
     cfg.input_features = {OBS_STATE: PolicyFeature(FeatureType.STATE, (24,))}
     cfg.output_features = {ACTION: PolicyFeature(FeatureType.ACTION, (16,))}
     policy = get_policy_class("mamba_bilateral")(cfg).eval()
-    window = torch.randn(3, 40, 24) * 2  # 40 steps: several scan chunks
-    parallel = policy.predict_action_chunk({OBS_STATE: window})
+    window = torch.randn(3, 40, 24) * 2  # 40 steps from the episode's start: several scan chunks
+    end = torch.full((3,), 39 * cfg.frame_stride * CONTROL_DT)  # s, the last step's time
+    parallel = policy.predict_action_chunk({OBS_STATE: window, "timestamp": end})
     policy.reset()
     recurrent = torch.stack([policy.select_action({OBS_STATE: window[:, t]}) for t in range(40)], dim=1)
     torch.testing.assert_close(recurrent, parallel, rtol=1e-5, atol=1e-5)
@@ -125,6 +128,55 @@ def test_log_space_stats_exact_for_order_statistics(datasets):
 def test_trajectory_pipeline_has_no_log_step(datasets):
     _, pre, post, _ = build("mamba_bilateral", datasets["trajectory"])
     assert "LogStiffnessProcessorStep" not in [s.__class__.__name__ for s in [*pre.steps, *post.steps]]
+
+
+def test_ilbit_closed_loop_sees_the_training_windows(datasets):
+    """select_action's padded history and decision clock reproduce what lerobot-train feeds the model (the state
+    window clamped at the episode's start and its timestamp), so the closed loop starts where the demos start."""
+    policy, pre, _, windowed = build("ilbit", datasets["ep"])
+    policy.eval()
+    frames = range(0, 30, policy.config.frame_stride)  # episode 0 starts at frame 0
+    online = torch.cat([policy.select_action(pre({OBS_STATE: windowed[t][OBS_STATE][-1]})) for t in frames])
+    batches_ = [pre(torch.utils.data.default_collate([windowed[t]])) for t in frames]
+    offline = torch.cat([policy.predict_action_chunk(b)[:, 0] for b in batches_])
+    torch.testing.assert_close(online, offline)
+    assert offline[0].ne(offline[1]).any()  # the model does read the window
+
+
+def test_push_to_hub_up_to_the_network_and_load_back(datasets, tmp_path, monkeypatch):
+    """policy.push_to_hub and the processors' push_to_hub (LeRobot's HubMixin) with HfApi faked by a local
+    folder per repo; loading from that folder gives the same actions."""
+    import lerobot.utils.hub
+
+    hub = tmp_path / "hub"
+    uploads = []
+
+    class FakeApi:
+        def __init__(self, *args, **kwargs):
+            pass
+
+        def create_repo(self, repo_id, **kwargs):
+            return SimpleNamespace(repo_id=repo_id)
+
+        def upload_folder(self, repo_id, folder_path, **kwargs):
+            uploads.append((repo_id, sorted(p.name for p in folder_path.iterdir())))
+            shutil.copytree(folder_path, hub / repo_id, dirs_exist_ok=True)
+            return SimpleNamespace(repo_url=SimpleNamespace(url=f"https://hub.invalid/{repo_id}"))
+
+    monkeypatch.setattr(lerobot.utils.hub, "HfApi", FakeApi)
+    torch.manual_seed(0)
+    policy, pre, post, windowed = build("mamba_bilateral", datasets["ep"])
+    train(policy, batches(windowed, pre, n=2), steps=5)
+    for part in (policy, pre, post):
+        part.push_to_hub("me/mamba_ep")
+    assert [repo for repo, _ in uploads] == ["me/mamba_ep"] * 3
+    assert "model.safetensors" in uploads[0][1] and "policy_postprocessor.json" in uploads[2][1]
+
+    loaded = get_policy_class("mamba_bilateral").from_pretrained(hub / "me/mamba_ep")
+    loaded_pre, loaded_post = make_pre_post_processors(loaded.config, pretrained_path=str(hub / "me/mamba_ep"))
+    states = [datasets["ep"][i][OBS_STATE][None] for i in range(0, 40, 2)]
+    expected = rollout(policy.eval(), pre, post, states)
+    torch.testing.assert_close(rollout(loaded, loaded_pre, loaded_post, states), expected, rtol=0, atol=0)
 
 
 def test_ilbit_select_action_queues_history_and_reset_clears(datasets):

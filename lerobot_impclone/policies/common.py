@@ -4,6 +4,15 @@ pre/post pipelines, and the masked next-action MSE.
 Both policies read the follower's `observation.state` = [θ(8), ω(8), τ̂(8)] and predict the leader's action one
 decision ahead, either the trajectory [θ, ω, τ̂] (24-D) or the EP action [θ_eq(8), K_eq(8)] (16-D).
 
+Time input (`time_input`, default on). Each demonstration starts at rest, and for its first ~0.5 s the operator's
+equilibrium point moves away from home while static friction still holds both arms: the follower state is the same
+at t = 0 and t = 0.5 s while the target action differs. A state-only policy learns the average and, in closed loop,
+stays at home for ever (docs/policies.md shows it). So the time since the episode's start, t (s, divided by
+TIME_SCALE_S), is a 25th input channel: in training from the dataset's `timestamp` (LeRobot keeps it through the
+processors) shifted by each window entry's frame offset and clamped at 0 as LeRobot clamps the states; at inference
+from the policy's own decision counter, t_k = k · frame_stride · 2 ms. The env's decision period must therefore be
+frame_stride ticks (its default 5 = the policies' default).
+
 Log-K normalisation. K_eq is positive and spans decades (0.01-10 Nm/rad), so the networks see and emit log K:
   preprocessor:  ... -> LogStiffnessProcessorStep (K -> log K) -> NormalizerProcessorStep (stats in log space)
   postprocessor: UnnormalizerProcessorStep (stats in log space) -> LogStiffnessProcessorStep(inverse) (exp) -> cpu
@@ -31,6 +40,10 @@ from lerobot.processor.factory import make_default_policy_processor_steps, make_
 from lerobot.utils.constants import ACTION, OBS_STATE
 from torch import Tensor
 
+from lerobot_impclone.constants import CONTROL_DT
+
+TIMESTAMP = "timestamp"  # s since the episode's start, one per sample, as LeRobotDataset returns it
+TIME_SCALE_S = 10.0  # s: the time input is t / TIME_SCALE_S, O(1) over a demonstration
 K_EQ_SUFFIX = ".k_eq"
 K_FLOOR = 1e-6  # Nm/rad: clamp before log; the estimator's own lower bound is 0.01 Nm/rad
 _ORDER_STATS = ("min", "max", "q01", "q10", "q50", "q90", "q99")
@@ -51,6 +64,8 @@ class BilateralPolicyConfig(PreTrainedConfig):
             the Impedance Cloning paper inferred every ~100 ms over UDP (`frame_stride=50`), a communication limit,
             not the model's. Observation windows are strided by it and the target is the leader's action
             `frame_stride` frames ahead (the command for the next decision).
+        time_input: feed the time since the episode's start as an extra input channel (module docstring); False
+            gives the paper's state-only input.
         log_k_indices: action entries that are stiffness K_eq (Nm/rad), learned as log K. None: filled from the
             dataset's action names (`*.k_eq`) by `set_dataset_feature_metadata`; [] for trajectory actions.
         optimizer_lr: AdamW learning rate (the paper: 1e-3).
@@ -60,6 +75,7 @@ class BilateralPolicyConfig(PreTrainedConfig):
     """
 
     frame_stride: int = 5
+    time_input: bool = True
     log_k_indices: list[int] | None = None
     optimizer_lr: float = 1e-3
     optimizer_weight_decay: float = 1e-2
@@ -186,16 +202,50 @@ def make_bilateral_pre_post_processors(
     )
 
 
+def window_times(timestamp: Tensor, delta_indices: list[int]) -> Tensor:
+    """(B, T) time since the episode's start, s, of each entry of a window ending at `timestamp` (B,) s whose
+    entries sit `delta_indices` (T) frames of 2 ms from it; clamped at 0 like LeRobot's padding of the states."""
+    offsets = torch.tensor(delta_indices, dtype=timestamp.dtype, device=timestamp.device) * CONTROL_DT
+    return (timestamp[:, None] + offsets).clamp_min(0.0)
+
+
+def with_time(states: Tensor, times: Tensor | None) -> Tensor:
+    """(..., S) states, plus the (...) times s as a last channel t / TIME_SCALE_S when given: (..., S + 1)."""
+    if times is None:
+        return states
+    return torch.cat([states, (times / TIME_SCALE_S).to(states.dtype)[..., None]], dim=-1)
+
+
 class NextActionRegressionMixin:
-    """`forward` and `get_optim_params` of a policy whose `self.model` maps a normalised observation window
-    (B, T_obs, 24) to predicted actions (B, T_act, A) aligned with `batch[ACTION]` (B, T_act, A)."""
+    """`forward`, `get_optim_params` and the decision clock of a policy whose `self.model(states, times)` maps a
+    normalised observation window (B, T_obs, 24) and its times (B, T_obs) s (None without `time_input`) to
+    predicted actions (B, T_act, A) aligned with `batch[ACTION]` (B, T_act, A)."""
 
     def get_optim_params(self):
         return self.parameters()
 
+    def window_times(self, batch: dict[str, Tensor]) -> Tensor | None:
+        """Times (B, T) s of the window `batch[OBS_STATE]` (B, T, 24) of entries `frame_stride` frames apart,
+        ending at `batch["timestamp"]` (B,) s."""
+        if not self.config.time_input:
+            return None
+        if TIMESTAMP not in batch:
+            raise KeyError(f"{self.name} with time_input needs batch['{TIMESTAMP}'] (s since the episode's start)")
+        offsets = strided_window(batch[OBS_STATE].shape[1], self.config.frame_stride)
+        return window_times(batch[TIMESTAMP].reshape(-1), offsets)
+
+    def decision_time(self, batch_size: int) -> Tensor:
+        """(B,) time of the current decision, k · frame_stride · 2 ms, for `select_action` (k counts since reset)."""
+        return torch.full((batch_size,), self._decision * self.config.frame_stride * CONTROL_DT)
+
+    def input_dim(self) -> int:
+        """Model input width: the state's, plus one for the time channel."""
+        return self.config.robot_state_feature.shape[0] + int(self.config.time_input)
+
     def forward(self, batch: dict[str, Tensor], reduction: str = "mean") -> tuple[Tensor, dict[str, float]]:
         """Masked MSE (the paper's loss) over the non-padded action targets."""
-        err = (self.model(batch[OBS_STATE]) - batch[ACTION]).pow(2).mean(-1)  # (B, T_act)
+        prediction = self.model(batch[OBS_STATE], self.window_times(batch))
+        err = (prediction - batch[ACTION]).pow(2).mean(-1)  # (B, T_act)
         valid = torch.ones_like(err) if "action_is_pad" not in batch else (~batch["action_is_pad"]).to(err.dtype)
         per_sample = (err * valid).sum(-1) / valid.sum(-1).clamp_min(1.0)
         loss = (err * valid).sum() / valid.sum().clamp_min(1.0)
@@ -205,4 +255,3 @@ class NextActionRegressionMixin:
 def strided_window(length: int, stride: int) -> list[int]:
     """Frame offsets of a causal window of `length` samples ending at the current frame: [-(length-1)s, ..., 0]."""
     return [stride * (i - length + 1) for i in range(length)]
-

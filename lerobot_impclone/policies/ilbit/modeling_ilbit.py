@@ -7,16 +7,17 @@ from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.utils.constants import OBS_STATE
 from torch import Tensor, nn
 
-from ..common import NextActionRegressionMixin
+from ..common import TIMESTAMP, NextActionRegressionMixin, with_time
 from .configuration_ilbit import ILBiTConfig
 
 
 class ILBiTTransformer(nn.Module):
-    """(B, n_obs_steps, state_dim) normalised states -> (B, 1, action_dim) normalised next action."""
+    """(B, n_obs_steps, state_dim) normalised states and (B, n_obs_steps) times s (or None) -> (B, 1, action_dim)
+    normalised next action. input_dim = state_dim (+ 1 with a time channel)."""
 
-    def __init__(self, config: ILBiTConfig, state_dim: int, action_dim: int):
+    def __init__(self, config: ILBiTConfig, input_dim: int, action_dim: int):
         super().__init__()
-        self.input_proj = nn.Linear(state_dim, config.d_model)
+        self.input_proj = nn.Linear(input_dim, config.d_model)
         self.pos_embed = nn.Parameter(torch.randn(1, config.n_obs_steps, config.d_model) * 0.02)
         layer = nn.TransformerEncoderLayer(
             config.d_model,
@@ -31,8 +32,8 @@ class ILBiTTransformer(nn.Module):
         self.norm = nn.LayerNorm(config.d_model)
         self.head = nn.Linear(config.d_model, action_dim)
 
-    def forward(self, states: Tensor) -> Tensor:
-        tokens = self.encoder(self.input_proj(states) + self.pos_embed)
+    def forward(self, states: Tensor, times: Tensor | None) -> Tensor:
+        tokens = self.encoder(self.input_proj(with_time(states, times)) + self.pos_embed)
         return self.head(self.norm(tokens[:, -1:]))
 
 
@@ -44,27 +45,29 @@ class ILBiTPolicy(NextActionRegressionMixin, PreTrainedPolicy):
         super().__init__(config)
         config.validate_features()
         self.config = config
-        self.model = ILBiTTransformer(
-            config, config.robot_state_feature.shape[0], config.action_feature.shape[0]
-        )
+        self.model = ILBiTTransformer(config, self.input_dim(), config.action_feature.shape[0])
         self.reset()
 
     def reset(self) -> None:
-        """Forget the observation history (start of an episode)."""
+        """Forget the observation history and restart the decision clock (start of an episode)."""
         self._history: deque[Tensor] = deque(maxlen=self.config.n_obs_steps)
+        self._decision = 0
 
     @torch.no_grad()
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
-        """(B, 1, A) next action from a window batch[OBS_STATE] of shape (B, n_obs_steps, 24)."""
+        """(B, 1, A) next action from a window batch[OBS_STATE] (B, n_obs_steps, 24) ending at
+        batch["timestamp"] (B,) s (needed with time_input)."""
         self.eval()
-        return self.model(batch[OBS_STATE])
+        return self.model(batch[OBS_STATE], self.window_times(batch))
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
         """(B, A) from one observation (B, 24): queues it into the window, padding the start with the first
-        observation as LeRobot's dataset pads windows that reach before an episode."""
+        observation as LeRobot's dataset pads windows that reach before an episode; one decision later."""
         state = batch[OBS_STATE]
         if not self._history:
             self._history.extend([state] * (self.config.n_obs_steps - 1))
         self._history.append(state)
-        return self.predict_action_chunk({OBS_STATE: torch.stack(list(self._history), dim=1)})[:, 0]
+        window = {OBS_STATE: torch.stack(list(self._history), dim=1), TIMESTAMP: self.decision_time(len(state))}
+        self._decision += 1
+        return self.predict_action_chunk(window)[:, 0]

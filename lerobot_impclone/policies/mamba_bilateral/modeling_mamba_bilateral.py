@@ -14,7 +14,7 @@ from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.utils.constants import OBS_STATE
 from torch import Tensor, nn
 
-from ..common import NextActionRegressionMixin
+from ..common import NextActionRegressionMixin, with_time
 from .configuration_mamba_bilateral import MambaBilateralConfig
 
 DT_LIMIT = 10.0  # decisions: upper clamp on Δ, which bounds the scan's exponents below
@@ -95,11 +95,12 @@ class MambaBlock(nn.Module):
 
 
 class MambaBilateralNet(nn.Module):
-    """Input layer -> pre-norm residual Mamba block -> dropout -> 3-layer output head (the docstring's reading)."""
+    """Input layer -> pre-norm residual Mamba block -> dropout -> 3-layer output head (the docstring's reading).
+    input_dim = state_dim (+ 1 with a time channel)."""
 
-    def __init__(self, config: MambaBilateralConfig, state_dim: int, action_dim: int):
+    def __init__(self, config: MambaBilateralConfig, input_dim: int, action_dim: int):
         super().__init__()
-        self.input_proj = nn.Linear(state_dim, config.d_model)
+        self.input_proj = nn.Linear(input_dim, config.d_model)
         self.norm = nn.LayerNorm(config.d_model)
         self.block = MambaBlock(config)
         self.dropout = nn.Dropout(config.dropout)
@@ -111,14 +112,16 @@ class MambaBilateralNet(nn.Module):
             nn.Linear(config.d_model, action_dim),
         )
 
-    def forward(self, states: Tensor) -> Tensor:
-        """(B, L, state_dim) -> (B, L, action_dim)."""
-        u = self.input_proj(states)
+    def forward(self, states: Tensor, times: Tensor | None) -> Tensor:
+        """(B, L, state_dim) states and (B, L) times s (or None) -> (B, L, action_dim)."""
+        u = self.input_proj(with_time(states, times))
         return self.head(self.dropout(u + self.block(self.norm(u))))
 
-    def step(self, state: Tensor, memory: tuple[Tensor, Tensor] | None) -> tuple[Tensor, tuple[Tensor, Tensor]]:
-        """(B, state_dim) -> (B, action_dim), carrying the block's memory."""
-        u = self.input_proj(state)
+    def step(
+        self, state: Tensor, time: Tensor | None, memory: tuple[Tensor, Tensor] | None
+    ) -> tuple[Tensor, tuple[Tensor, Tensor]]:
+        """(B, state_dim) state and (B,) time s (or None) -> (B, action_dim), carrying the block's memory."""
+        u = self.input_proj(with_time(state, time))
         mixed, memory = self.block.step(self.norm(u), memory)
         return self.head(self.dropout(u + mixed)), memory
 
@@ -131,22 +134,27 @@ class MambaBilateralPolicy(NextActionRegressionMixin, PreTrainedPolicy):
         super().__init__(config)
         config.validate_features()
         self.config = config
-        self.model = MambaBilateralNet(config, config.robot_state_feature.shape[0], config.action_feature.shape[0])
+        self.model = MambaBilateralNet(config, self.input_dim(), config.action_feature.shape[0])
         self.reset()
 
     def reset(self) -> None:
-        """Clear the SSM state and conv buffer (start of an episode)."""
+        """Clear the SSM state and conv buffer and restart the decision clock (start of an episode)."""
         self._memory: tuple[Tensor, Tensor] | None = None
+        self._decision = 0
 
     @torch.no_grad()
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
-        """(B, L, A): the next action after every step of a window (B, L, 24), from a zero state."""
+        """(B, L, A): the next action after every step of a window (B, L, 24) ending at batch["timestamp"] (B,) s
+        (needed with time_input), from a zero state."""
         self.eval()
-        return self.model(batch[OBS_STATE])
+        return self.model(batch[OBS_STATE], self.window_times(batch))
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
-        """(B, A) from one observation (B, 24), advancing the recurrent state by one decision."""
+        """(B, A) from one observation (B, 24), advancing the recurrent state and the clock by one decision."""
         self.eval()
-        action, self._memory = self.model.step(batch[OBS_STATE], self._memory)
+        state = batch[OBS_STATE]
+        time = self.decision_time(len(state)) if self.config.time_input else None
+        action, self._memory = self.model.step(state, time, self._memory)
+        self._decision += 1
         return action
