@@ -10,12 +10,20 @@
 4. Report F_avg over the wiping phase's contact window for each (method, offset) beside the demonstration's, as a
    printed table, a CSV and a PNG.
 
+`space="task"`: the same steps in task space (the paper's Cartesian condition): the operator's hand is a
+Cartesian spring at the tool (TaskSpaceWipeOperator), the annotation writes [x_eq, K_xyz] plus the gripper
+(PFConfig.task_space()), and EP replays run through the leader's task-space reconstruction (tick_ep_task). The
+recovery report (step 2) is per joint and is skipped; the demo dataset's joint-space truth columns are NaN there
+(the operator's truth, [x, y, z, gripper], stays in the returned demos' episode dicts only).
+Outputs are named `wipe_*` (joint) or `wipe_task_*` (task).
+
 Whatever the physics gives is reported; the sim parameters are fixed in `lerobot_impclone.sim` before comparing.
 """
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,6 +32,7 @@ import numpy as np
 from lerobot_impclone.constants import ACTION, N_JOINTS
 
 METHODS = ("demo", "ep", "trajectory")
+SPACES = ("joint", "task")
 
 
 @dataclass(frozen=True)
@@ -36,21 +45,23 @@ class ReplayResult:
     f_avg: float
 
 
-def replay(sim, method: str, actions: np.ndarray, seed: int) -> np.ndarray:
-    """Replay `actions` (T, 16) EP or (T, 24) trajectory, one per 2 ms tick, from the demo's initial state.
+def replay(sim, method: str, actions: np.ndarray, seed: int, space: str = "joint") -> np.ndarray:
+    """Replay `actions`, one per 2 ms tick, from the demo's initial state: (T, 24) trajectory, or EP actions of
+    `space`: (T, 16) joint [θ_eq, K_eq], (T, 8) task [x_eq (3), gripper θ_eq, K_xyz (3), gripper K].
 
     Returns the true tool-board normal force per tick, (T,) N.
     """
-    n = N_JOINTS
+    from lerobot_impclone.envs.crane_x7_env import execute_tick
+
+    if method not in ("ep", "trajectory"):
+        raise ValueError(f"method must be 'ep' or 'trajectory', got {method!r}")
+    if space not in SPACES:
+        raise ValueError(f"space must be one of {SPACES}, got {space!r}")
+    mode = "ep_task" if (method, space) == ("ep", "task") else method
     sim.reset(seed=seed)
     force = np.empty(len(actions))
     for t, a in enumerate(actions):
-        if method == "ep":
-            sim.tick_ep(a[:n], a[n:])
-        elif method == "trajectory":
-            sim.tick_trajectory(a[:n], a[n : 2 * n], a[2 * n :])
-        else:
-            raise ValueError(f"method must be 'ep' or 'trajectory', got {method!r}")
+        execute_tick(sim, mode, a)
         force[t] = sim.contact_force()
     return force
 
@@ -68,6 +79,7 @@ def run_sim_pipeline(
     n_particles: int = 1000,
     seed: int = 0,
     duration: float = 15.0,
+    space: str = "joint",
 ) -> list[ReplayResult]:
     """Run steps 1-4 (module docstring) under `out`; returns one result per (method, offset) plus the demo's."""
     from lerobot_impclone.datasets.annotate import annotate_dataset
@@ -75,20 +87,27 @@ def run_sim_pipeline(
     from lerobot_impclone.ep import PFConfig
     from lerobot_impclone.metrics.force import f_avg
     from lerobot_impclone.sim import BilateralSim, SimConfig, WipeOperator, record_demo
+    from lerobot_impclone.sim.operator import TaskSpaceWipeOperator
 
+    if space not in SPACES:
+        raise ValueError(f"space must be one of {SPACES}, got {space!r}")
+    task = space == "task"
+    operator, name = (TaskSpaceWipeOperator, "wipe_task") if task else (WipeOperator, "wipe")
+    config = dataclasses.replace(PFConfig.task_space() if task else PFConfig(), n_particles=n_particles)
     sim = BilateralSim(SimConfig(task="wipe", board_offset=0.0), seed=seed)
     episodes = []
     for i in range(n_demos):
         sim.reset(seed=seed + i)
-        episodes.append(record_demo(sim, WipeOperator(seed=seed + i, duration=duration), reset=False))
-    settings = {"task": "wipe", "board_offset": 0.0, "seeds": [seed + i for i in range(n_demos)]}
-    demos = write_demo_dataset(episodes, "local/wipe_demos", out / "wipe_demos", sim_settings=settings,
-                               overwrite=True)
-    ep_ds = annotate_dataset("local/wipe_demos", "local/wipe_demos_ep", src_root=demos.root,
-                             dst_root=out / "wipe_demos_ep", config=PFConfig(n_particles=n_particles), seed=seed,
+        episodes.append(record_demo(sim, operator(seed=seed + i, duration=duration), reset=False))
+    settings = {"task": "wipe", "board_offset": 0.0, "seeds": [seed + i for i in range(n_demos)], "space": space}
+    demos = write_demo_dataset([_joint_truth_only(ep) for ep in episodes] if task else episodes,
+                               f"local/{name}_demos", out / f"{name}_demos", sim_settings=settings, overwrite=True)
+    ep_ds = annotate_dataset(f"local/{name}_demos", f"local/{name}_demos_ep", src_root=demos.root,
+                             dst_root=out / f"{name}_demos_ep", space=space, config=config, seed=seed,
                              overwrite=True)
 
-    _report_recovery(episodes, ep_ds, out)
+    if not task:
+        _report_recovery(episodes, ep_ds, out)
     demo0 = episodes[0]
     phase = np.asarray(demo0["phase"])
     actions = {"ep": _episode_column(ep_ds, ACTION, 0), "trajectory": _episode_column(demos, ACTION, 0)}
@@ -97,10 +116,16 @@ def run_sim_pipeline(
     for offset in offsets:
         sim = BilateralSim(SimConfig(task="wipe", board_offset=offset), seed=seed)
         for method in ("ep", "trajectory"):
-            force = replay(sim, method, actions[method], seed=seed)
+            force = replay(sim, method, actions[method], seed=seed, space=space)
             results.append(ReplayResult(method, offset, force, f_avg(force, phase=phase)))
-    _report(results, out)
+    _report(results, out, name)
     return results
+
+
+def _joint_truth_only(ep: dict) -> dict:
+    """A task-space demo for the demo dataset, whose truth columns are per joint: NaN there (no joint truth)."""
+    undefined = np.full((len(ep["truth_k"]), N_JOINTS), np.nan)
+    return {**ep, "truth_k": undefined, "truth_theta_eq": undefined}
 
 
 def _report_recovery(episodes: list[dict], ep_ds, out: Path) -> None:
@@ -122,12 +147,12 @@ def _report_recovery(episodes: list[dict], ep_ds, out: Path) -> None:
     print(f"plot: {png}")
 
 
-def _report(results: list[ReplayResult], out: Path) -> None:
+def _report(results: list[ReplayResult], out: Path, name: str = "wipe") -> None:
     from lerobot_impclone.metrics.force import force_height_slope
 
     demo = results[0]
     rows = [(r.method, r.board_offset, r.f_avg) for r in results]
-    with open(out / "wipe_replay.csv", "w", newline="") as fh:
+    with open(out / f"{name}_replay.csv", "w", newline="") as fh:
         writer = csv.writer(fh)
         writer.writerow(["method", "board_offset_m", "f_avg_N"])
         writer.writerows(rows)
@@ -141,8 +166,8 @@ def _report(results: list[ReplayResult], out: Path) -> None:
         slopes = [force_height_slope([r.board_offset for r in results[1:] if r.method == m],
                                      [r.f_avg for r in results[1:] if r.method == m]) for m in ("ep", "trajectory")]
         print(f"{'slope N/cm':>12s} " + " ".join(f"{v:12.3f}" for v in slopes))
-    _plot(results, out / "wipe_replay.png")
-    print(f"table: {out / 'wipe_replay.csv'}\nplot: {out / 'wipe_replay.png'}")
+    _plot(results, out / f"{name}_replay.png")
+    print(f"table: {out / f'{name}_replay.csv'}\nplot: {out / f'{name}_replay.png'}")
 
 
 def _plot(results: list[ReplayResult], path: Path) -> None:

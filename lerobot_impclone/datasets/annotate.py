@@ -7,8 +7,16 @@ demonstration action [θ(8), ω(8), τ̂(8)]). The output is a new LeRobot v3 da
 - ``action``: [θ_eq (rad), K_eq (Nm/rad)] per DOF, names ``<joint>.theta_eq`` then ``<joint>.k_eq``;
 - ``ep.source_action``: the source's action, kept for analysis under a key LeRobot neither trains on nor feeds;
 - ``ep.k_std``, ``ep.theta_eq_std``: posterior standard deviations; ``ep.ess``: effective sample size 1/Σw²;
-- every other source feature unchanged; stats recomputed; ``meta/impclone_ep.json`` records the PF settings, seed and
-  source.
+- every other source feature unchanged; stats recomputed; ``meta/impclone_ep.json`` records the space, PF settings,
+  seed and source.
+
+``space="task"`` (the paper's task-space variant): the filter reads the leader's tool position x (m) and operational
+force F (N) per frame instead (`lerobot_impclone.ep.task_space.task_space_signals`; the signals must be the 8 joints
+J1..J7, gripper), and the action is [x_eq, y_eq, z_eq (m), gripper θ_eq (rad), K_x, K_y, K_z (N/m), gripper K
+(Nm/rad)] named ``TASK_EP_ACTION_NAMES`` (``tool_x.x_eq`` … ``gripper.k_eq``); pass task-space PF settings
+(``PFConfig.task_space()``). The gripper stays a joint DOF and runs in the same batched filter, converted to task
+units through the preset's lever arm r (θ r in m, τ̂ / r in N) and back (θ_eq / r, K r²): under
+``PFConfig.task_space()`` its settings are then exactly the Table-pf joint settings.
 
 The output is built in a temporary folder beside the destination and moved into place only when complete; the
 source dataset is only read.
@@ -27,12 +35,15 @@ import numpy as np
 import pandas as pd
 from tqdm.auto import tqdm
 
-from lerobot_impclone.constants import ACTION, EP_ESS, EP_K_STD, EP_SOURCE_ACTION, EP_THETA_EQ_STD, names
+from lerobot_impclone.constants import ACTION, EP_ESS, EP_K_STD, EP_SOURCE_ACTION, EP_THETA_EQ_STD, JOINTS, names
 from lerobot_impclone.datasets.staging import staged_dir
-from lerobot_impclone.ep import PFConfig, estimate_ep
+from lerobot_impclone.ep import EPEstimate, PFConfig, estimate_ep
+from lerobot_impclone.ep.config import TASK_SPACE_LEVER_ARM
+from lerobot_impclone.ep.task_space import TASK_DOFS, TASK_EQ_NAMES, task_space_signals
 
 META_FILE = "meta/impclone_ep.json"
 FPS_MISMATCH_POLICIES = ("error", "warn")
+SPACES = ("joint", "task")
 
 log = logging.getLogger(__name__)
 
@@ -126,6 +137,21 @@ def _check_fps(fps: float, config: PFConfig, policy: str) -> None:
         log.warning(msg)
 
 
+def _to_task_space(theta: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Leader θ, τ̂ (T, 8) -> the filter's task-space DOFs (T, 4): [x (m), gripper θ r], [F (N), gripper τ̂ / r]."""
+    x, force = task_space_signals(theta, tau)
+    r = TASK_SPACE_LEVER_ARM
+    return np.column_stack([x, theta[:, 7] * r]), np.column_stack([force, tau[:, 7] / r])
+
+
+def _gripper_to_joint_units(est: EPEstimate) -> EPEstimate:
+    """Undo _to_task_space's gripper scaling in one episode's estimate: θ_eq / r (rad), K r² (Nm/rad)."""
+    r = TASK_SPACE_LEVER_ARM
+    scale = np.array([1.0, 1.0, 1.0, 1.0 / r])
+    return EPEstimate(est.k_eq / scale**2, est.theta_eq * scale, est.k_std / scale**2, est.theta_eq_std * scale,
+                      est.ess)
+
+
 def _estimate(thetas, taus, config: PFConfig, seed: int, episode_ids: list[int], progress: bool):
     """Run the PF episode by episode (progress bar); episode e draws from the streams keyed by (seed, e), so its
     estimate equals `estimate_ep(theta_e, tau_e, config, seed, first_episode_index=e)`."""
@@ -155,6 +181,7 @@ def annotate_dataset(
     src_root: str | Path | None = None,
     dst_root: str | Path | None = None,
     signals: SignalSpec = SignalSpec(),
+    space: str = "joint",
     config: PFConfig = PFConfig(),
     seed: int = 0,
     fps_mismatch: str = "error",
@@ -164,13 +191,19 @@ def annotate_dataset(
 ):
     """Write the EP dataset of `src_repo_id` to `dst_root` (default: LeRobot's cache folder for `dst_repo_id`).
 
-    Returns the new `LeRobotDataset`. Raises `AnnotationError` naming the episode, frame or feature at fault for
-    bad input, and `FileExistsError` if the destination exists and `overwrite` is False.
+    space: "joint" (action [θ_eq, K_eq] per joint of `signals`) or "task" (module docstring; use
+    `config=PFConfig.task_space()`). Returns the new `LeRobotDataset`. Raises `AnnotationError` naming the episode,
+    frame or feature at fault for bad input, and `FileExistsError` if the destination exists and `overwrite` is
+    False.
     """
     from lerobot.datasets import LeRobotDataset
     from lerobot.datasets.dataset_tools import modify_features, recompute_stats
     from lerobot.utils.constants import HF_LEROBOT_HOME
 
+    if space not in SPACES:
+        raise ValueError(f"space must be one of {SPACES}, got {space!r}")
+    if space == "task" and signals.joints != list(JOINTS):
+        raise AnnotationError(f"space='task' needs the signals of the joints {list(JOINTS)}, got {signals.joints}")
     src = LeRobotDataset(src_repo_id, root=src_root)
     dst = Path(dst_root) if dst_root is not None else HF_LEROBOT_HOME / dst_repo_id
     if dst.resolve() == Path(src.root).resolve():
@@ -186,9 +219,15 @@ def annotate_dataset(
 
     frames = _read_frames(Path(src.root))
     thetas, taus, rows, episode_ids = _episode_signals(frames, src.meta.features, signals, config.resample_interval)
+    if space == "task":
+        thetas, taus = zip(*(_to_task_space(th, tq) for th, tq in zip(thetas, taus)))
     estimates = _estimate(thetas, taus, config, seed, episode_ids, progress)
-
-    joints = signals.joints
+    if space == "task":
+        estimates = [_gripper_to_joint_units(e) for e in estimates]
+        joints, eq_names = list(TASK_DOFS), list(TASK_EQ_NAMES)
+    else:
+        joints, eq_names = signals.joints, ["theta_eq"] * len(signals.joints)
+    eq = [f"{j}.{e}" for j, e in zip(joints, eq_names)]
     n = len(frames)
     action = np.concatenate(
         [_scatter([e.theta_eq for e in estimates], rows, n), _scatter([e.k_eq for e in estimates], rows, n)], axis=1
@@ -202,13 +241,11 @@ def annotate_dataset(
         EP_K_STD: (_scatter([e.k_std for e in estimates], rows, n), _feature(len(joints), [f"{j}.k_std" for j in joints])),
         EP_THETA_EQ_STD: (
             _scatter([e.theta_eq_std for e in estimates], rows, n),
-            _feature(len(joints), [f"{j}.theta_eq_std" for j in joints]),
+            _feature(len(joints), [f"{name}_std" for name in eq]),
         ),
         EP_ESS: (_scatter([e.ess for e in estimates], rows, n), _feature(len(joints), [f"{j}.ess" for j in joints])),
     }
-    action_feature = _feature(
-        2 * len(joints), [f"{j}.theta_eq" for j in joints] + [f"{j}.k_eq" for j in joints]
-    )
+    action_feature = _feature(2 * len(joints), eq + [f"{j}.k_eq" for j in joints])
 
     with staged_dir(dst, overwrite) as work, tempfile.TemporaryDirectory(dir=dst.parent, prefix=".stage-") as stage:
         # LeRobot refuses to add a feature that exists, so: drop `action` (keeping it as ep.source_action), then add
@@ -222,7 +259,7 @@ def annotate_dataset(
         recompute_stats(built)
         meta = {
             "transform": "lerobot_impclone.ep_action",
-            "space": "joint",
+            "space": space,
             "source": {"repo_id": src_repo_id, "root": str(src.root)},
             "signals": dataclasses.asdict(signals),
             "pf_config": dataclasses.asdict(config),

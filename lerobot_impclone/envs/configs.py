@@ -18,7 +18,7 @@ ENV_KWARGS = (
     "render_width", "render_height", "success_min_contact_s", "success_min_contact_fraction",
     "success_force_min", "success_force_max",
 )
-ACTION_DIMS = {"ep": 2 * N_JOINTS, "trajectory": 3 * N_JOINTS}  # [θ_eq, K_eq] / [θ, ω, τ]
+ACTION_DIMS = {"ep": 2 * N_JOINTS, "ep_task": 8, "trajectory": 3 * N_JOINTS}  # [θ_eq, K_eq] / [x_eq, K] / [θ, ω, τ]
 
 
 @EnvConfig.register_subclass("crane_x7")
@@ -28,7 +28,8 @@ class CraneX7EnvConfig(EnvConfig):
 
     task: scene, "wipe".
     board_offset: whiteboard height offset, m (positive = higher; -0.10 ... +0.10).
-    action_space: "ep" (16-D [θ_eq rad, K_eq Nm/rad] into the leader's human-torque reconstruction) or
+    action_space: "ep" (16-D [θ_eq rad, K_eq Nm/rad] into the leader's human-torque reconstruction), "ep_task"
+        (8-D [x_eq m (3), gripper θ_eq rad, K N/m (3), gripper K Nm/rad], the task-space reconstruction) or
         "trajectory" (24-D [θ rad, ω rad/s, τ Nm] replayed into the follower).
     decision_period_ticks: 2 ms control ticks per env step (one step = one policy decision, the action held
         meanwhile). Default 5: 10 ms, 100 Hz. `fps` is derived from it (1 / (ticks · 2 ms)).

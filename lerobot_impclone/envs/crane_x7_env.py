@@ -1,10 +1,12 @@
 """Gymnasium env over the simulated CRANE-X7 bilateral pair (imports only gymnasium, numpy and the sim).
 
 One env step is one policy decision: the env holds the action for `decision_period_ticks` control ticks of 2 ms
-(default 5 ticks = 10 ms, 100 Hz decisions), then observes. Two action spaces:
+(default 5 ticks = 10 ms, 100 Hz decisions), then observes. Three action spaces:
 
 - "ep": a = [θ_eq (8, rad), K_eq (8, Nm/rad)], executed by the leader's actuator as the human-torque
   reconstruction τ_human_est = K_eq(θ_eq − θ_l) − D_eq ω_l inside the ordinary bilateral loop (`sim.tick_ep`).
+- "ep_task": a = [x_eq (3, m), gripper θ_eq (rad), K_xyz (3, N/m), gripper K (Nm/rad)], the task-space EP
+  (`lerobot_impclone.ep.task_space`) executed as the task-space reconstruction at tool_center (`sim.tick_ep_task`).
 - "trajectory": a = [θ (8, rad), ω (8, rad/s), τ (8, Nm)], the leader-side references a trajectory policy or
   Motion Copy replays into the follower alone (`sim.tick_trajectory`).
 
@@ -33,13 +35,18 @@ THETA_BOUND = 2 * np.pi  # rad
 OMEGA_BOUND = 10.0  # rad/s
 TAU_BOUND = 11.0  # Nm, just above the XM540's 10.6 Nm stall torque
 K_EQ_MAX = 100.0  # Nm/rad, far above a human operator's joint stiffness seen through the leader
+X_BOUND = 1.0  # m, beyond the arm's reach from its base
+K_TASK_MAX = 2000.0  # N/m, far above a hand's light hold of the leader at the tool
+ACTION_SPACES = ("ep", "ep_task", "trajectory")
 
 
 def execute_tick(sim: BilateralSim, action_space: str, action: np.ndarray) -> None:
-    """Run one 2 ms control tick of `sim` under an "ep" (16,) or a "trajectory" (24,) action."""
+    """Run one 2 ms control tick of `sim` under an "ep" (16,), "ep_task" (8,) or "trajectory" (24,) action."""
     n = N_JOINTS
     if action_space == "ep":
         sim.tick_ep(action[:n], action[n:])
+    elif action_space == "ep_task":
+        sim.tick_ep_task(action[:3], action[4:7], action[3], action[7])
     else:
         sim.tick_trajectory(action[:n], action[n : 2 * n], action[2 * n :])
 
@@ -101,7 +108,7 @@ class CraneX7Env(gym.Env):
     Args:
         task: scene, "wipe".
         board_offset: whiteboard height offset, m (positive = higher).
-        action_space: "ep" (16-D) or "trajectory" (24-D).
+        action_space: "ep" (16-D), "ep_task" (8-D) or "trajectory" (24-D).
         decision_period_ticks: control ticks (2 ms each) per env step.
         kp_scale: follower Kp scale in trajectory execution.
         seed: seed of the first reset when `reset` gets none (initial-pose noise).
@@ -130,8 +137,8 @@ class CraneX7Env(gym.Env):
         success_force_min: float = 1.0,
         success_force_max: float = 20.0,
     ):
-        if action_space not in ("ep", "trajectory"):
-            raise ValueError(f"action_space must be 'ep' or 'trajectory', got {action_space!r}")
+        if action_space not in ACTION_SPACES:
+            raise ValueError(f"action_space must be one of {ACTION_SPACES}, got {action_space!r}")
         if decision_period_ticks < 1:
             raise ValueError("decision_period_ticks must be >= 1")
         if obs_type not in ("agent_pos", "pixels_agent_pos"):
@@ -154,6 +161,9 @@ class CraneX7Env(gym.Env):
         if action_space == "ep":
             low = np.r_[np.full(n, -THETA_BOUND), np.zeros(n)]
             high = np.r_[np.full(n, THETA_BOUND), np.full(n, K_EQ_MAX)]
+        elif action_space == "ep_task":
+            low = np.r_[np.full(3, -X_BOUND), -THETA_BOUND, np.zeros(4)]
+            high = np.r_[np.full(3, X_BOUND), THETA_BOUND, np.full(3, K_TASK_MAX), K_EQ_MAX]
         else:
             bound = np.r_[np.full(n, THETA_BOUND), np.full(n, OMEGA_BOUND), np.full(n, TAU_BOUND)]
             low, high = -bound, bound

@@ -3,6 +3,7 @@
 from dataclasses import asdict, dataclass, fields
 
 RESAMPLING_SCHEMES = ("systematic", "stratified", "multinomial", "residual")
+TASK_SPACE_LEVER_ARM = 0.3  # m: the CRANE-X7's reach to the board, joint angle -> tool displacement (PFConfig.task_space)
 TRUNCATION_MODES = ("likelihood", "relative", "ess", "none")
 
 
@@ -70,6 +71,24 @@ class PFConfig:
             raise ValueError(f"PFConfig.resampling must be one of {RESAMPLING_SCHEMES}, got {self.resampling!r}")
         if self.truncation not in TRUNCATION_MODES:
             raise ValueError(f"PFConfig.truncation must be one of {TRUNCATION_MODES}, got {self.truncation!r}")
+
+    @classmethod
+    def task_space(cls) -> "PFConfig":
+        """The Table-pf settings for task-space DOFs (x m, F N, K N/m), seen through the lever arm r = 0.3 m.
+
+        A joint turning by dtheta moves a tool r away by r dtheta, and a torque tau is a force tau / r there, so the
+        joint settings become: sigma_theta x r (1.5 mm), sigma_k / r^2 (0.22 N/m), sigma / r (0.33 N),
+        beta x r^2 (0.45 m/N, keeping alpha = gamma / (1 + beta K) unchanged), k_min / r^2 (0.11 N/m), K_init
+        range / r^2 (1.1-111 N/m), theta_eq_init_std x r (1.5 cm); gamma, the threshold and the schedule stay. The
+        filter is unchanged by a change of units, so it treats a tool axis of stiffness K as it treats a joint of
+        K r^2 (the paper: substituting (x, F) for (theta, tau) "without any other modification"; its numbers are
+        for joints). The range covers a hand's light hold of the leader, tens to about a hundred N/m
+        (TaskSpaceWipeOperator).
+        """
+        j, r = cls(), TASK_SPACE_LEVER_ARM
+        return cls(**{**asdict(j), "sigma_theta": j.sigma_theta * r, "sigma_k": j.sigma_k / r**2, "sigma": j.sigma / r,
+                      "beta": j.beta * r**2, "k_min": j.k_min / r**2, "k_init_low": j.k_init_low / r**2,
+                      "k_init_high": j.k_init_high / r**2, "theta_eq_init_std": j.theta_eq_init_std * r})
 
     def to_dict(self) -> dict:
         """Plain dict of every field (same as dataclasses.asdict), for dataset metadata."""

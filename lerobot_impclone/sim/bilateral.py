@@ -7,6 +7,7 @@ One model holds the leader and the follower (scene.py). Every control tick (cont
      (qfrc_applied), the controller never sees it except through the RFOB;
    - EP execution (tick_ep): 4ch law on both arms, plus tau_human_est(theta_eq, K_eq) on the leader, applied where
      the operator's hand acted (cfg.ep_injection = "hand") or added to the leader's tau_ref ("reference");
+     task-space EP execution (tick_ep_task) injects the task-space reconstruction the same way;
    - trajectory replay (tick_trajectory): follower-only Motion Copy of recorded leader [theta, omega, tau_hat] with
      Kp scaled by cfg.kp_scale; the leader is held at its pose by the DOB alone (tau_ref = 0);
 2. motor torque = tau_ref + tau_dis_hat (DOB compensation), clipped to the servo stall torque (ctrlrange);
@@ -28,6 +29,11 @@ reads tau_hat_l = tau_human_est and the follower presses with -tau_hat_f = tau_h
 presses with -tau_hat_f = tau_human_est + tau_hat_l (tau_hat_l ~ 0, the leader is unheld) and the leader leads the
 follower by tau_human_est / (J Kp): the stiffness K_eq acts in series with the position loop's J Kp.
 
+Task-space EP execution: tau_human_est = J_v^T (K (x_eq - x) - D x') on J1..J7 at tool_center, D = TASK_D_EQ +
+cfg.ep_damping_mu K (the joint rule D_eq + mu K with D_eq seen at the tool: the paper's 0.02-0.11 Nm s/rad over
+(0.3 m)^2 is 0.2-1.2 N s/m), plus the task-space operator's fixed hold of the tool orientation (operator.K_ROT,
+which the 3-D action does not carry); the gripper keeps the joint reconstruction.
+
 Joint order per arm: J1..J7, gripper (constants.JOINTS); the gripper is finger_a's joint, finger_b follows it through
 an equality constraint and its torques are lumped onto the gripper DOF.
 """
@@ -48,12 +54,15 @@ from lerobot_impclone.control import (
 from lerobot_impclone.control.human_torque import D_EQ_ARRAY
 from lerobot_impclone.sim.config import SimConfig
 from lerobot_impclone.sim.identified_model import IdentifiedModel
+from lerobot_impclone.sim.kinematics import TOOL_CENTER_OFFSET
+from lerobot_impclone.sim.operator import K_ROT, task_space_hand_torque
 from lerobot_impclone.sim.scene import ARM_JOINTS, build_spec, home_pose
 
 VELOCITY_CUTOFF = 2 * np.pi * 40.0  # rad/s
 DOB_CUTOFF = 2 * np.pi * 20.0  # rad/s
 RFOB_CUTOFF = 2 * np.pi * 10.0  # rad/s
 ARMS = ("leader", "follower")
+TASK_D_EQ = 1.0  # N s/m per axis: task-space EP execution's constant damping (module docstring)
 
 
 class BilateralSim:
@@ -155,10 +164,29 @@ class BilateralSim:
 
         Where it enters follows cfg.ep_injection (module docstring); its damping is D_eq + cfg.ep_damping_mu K_eq.
         """
-        self._four_channel()
         n = N_JOINTS
         d_eq = D_EQ_ARRAY + self.cfg.ep_damping_mu * k_eq
-        tau_h = tau_human_est(theta_eq, k_eq, self._theta[:n], self._velocity.omega[:n], d_eq)
+        self._tick_human_est(tau_human_est(theta_eq, k_eq, self._theta[:n], self._velocity.omega[:n], d_eq))
+
+    def tick_ep_task(self, x_eq: np.ndarray, k_xyz: np.ndarray, gripper_theta_eq: float, gripper_k: float) -> None:
+        """One tick of task-space EP execution: tool_center spring x_eq (3,) m, k_xyz (3,) N/m; gripper EP rad, Nm/rad.
+
+        tau_human_est = J_v^T (K (x_eq - x) - D x') + the orientation hold on J1..J7, D = TASK_D_EQ +
+        cfg.ep_damping_mu K (module docstring); the gripper's as tick_ep's. Injected as tick_ep's (cfg.ep_injection).
+        """
+        n = N_JOINTS
+        theta, omega = self._theta[:n], self._velocity.omega[:n]
+        k_xyz = np.asarray(k_xyz, float)
+        tau_h = task_space_hand_torque(k_xyz, x_eq, theta, omega, tool_offset=TOOL_CENTER_OFFSET,
+                                       damping=TASK_D_EQ + self.cfg.ep_damping_mu * k_xyz, k_rot=K_ROT)
+        d_gripper = D_EQ_ARRAY[n - 1] + self.cfg.ep_damping_mu * gripper_k
+        tau_h[n - 1] = tau_human_est(gripper_theta_eq, gripper_k, theta[n - 1], omega[n - 1], d_gripper)
+        self._tick_human_est(tau_h)
+
+    def _tick_human_est(self, tau_h: np.ndarray) -> None:
+        """4ch law on both arms plus tau_h (8,) Nm on the leader, where cfg.ep_injection puts it."""
+        self._four_channel()
+        n = N_JOINTS
         if self.cfg.ep_injection == "reference":
             self._tau_ref[:n] += tau_h
             self._step(None)
