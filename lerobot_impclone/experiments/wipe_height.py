@@ -16,7 +16,8 @@ Protocol (the paper's, on the simulated CRANE-X7 pair):
    force-height slopes of per-trial linear fits over SLOPE_RANGE, mean ± SD over trials (the paper's statistic).
 
 The operator-stiffness sweep (`run_stiffness_sweep`) repeats 1-4 with the operator's press stiffness scaled
-(WipeOperator k_press_scale, press depth kept) at SWEEP_OFFSETS, slopes over 0 ... +6 cm. Sim parameters are fixed.
+(WipeOperator k_press_scale: K_PRESS x s, press depth / s, so the demos press with about the same force) at
+SWEEP_OFFSETS, slopes over 0 ... +6 cm. Sim parameters are fixed.
 """
 
 from __future__ import annotations
@@ -199,6 +200,16 @@ def trials_csv(path: Path, results: list[CloneResult]) -> None:
                for r in results for t in r.trials])
 
 
+def _save(fig, ax, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def plot_wipe_height(result: CloneResult, path: Path) -> None:
     """F_avg vs board offset per method (mean ± SD error bars) and the replayed demonstration's F_avg (PNG)."""
     import matplotlib
@@ -217,11 +228,7 @@ def plot_wipe_height(result: CloneResult, path: Path) -> None:
     ax.set_xlabel("board offset [cm] (positive = higher)")
     ax.set_ylabel("F_avg [N] (pressing force)")
     ax.set_title("Experiment 2, joint space: Motion Copy of one wiping demo vs board height")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    _save(fig, ax, path)
 
 
 def run_wipe_height(out: Path, **kwargs) -> CloneResult:
@@ -248,7 +255,7 @@ def stiffness_sweep_tables(results: list[CloneResult]) -> str:
         f_rows += [[f"{r.k_press_scale:g}", lab] + [_cell(r.select(lab, o, o)) for o in r.offsets()] for lab in labels]
     return "\n\n".join([
         f"Force-height slope over {lo * 100:+g} ... {hi * 100:+g} cm [N/cm] vs the operator's press stiffness "
-        "(K_PRESS x s, press depth kept; in brackets K / (J Kp / Kf), the fixed-impedance replay spring at 1 Kp: "
+        "(K_PRESS x s, press depth / s; in brackets K / (J Kp / Kf), the fixed-impedance replay spring at 1 Kp: "
         f"J2 {spring[1]:.1f}, J4 {spring[3]:.1f} Nm/rad; per-trial fits, mean ± SD)\n\n"
         + markdown_table(["s", "K_press J2 [Nm/rad]", "K_press J4 [Nm/rad]", "demos' F_avg [N]"] + labels,
                          slope_rows),
@@ -274,14 +281,10 @@ def plot_stiffness_sweep(results: list[CloneResult], path: Path) -> None:
     spring = BilateralGains().replay_stiffness(1.0)[1]
     ax.axvline(spring / K_PRESS[1], color="gray", ls=":", lw=1, label="J2: K_press = J Kp / Kf")
     ax.set_xscale("log")
-    ax.set_xlabel("operator press-stiffness scale s (K_PRESS x s)")
+    ax.set_xlabel("operator press-stiffness scale s (K_PRESS x s, press depth / s)")
     ax.set_ylabel(f"force-height slope {lo * 100:+g}...{hi * 100:+g} cm [N/cm]")
     ax.set_title("Where EP wins: slope vs operator stiffness (joint space)")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    _save(fig, ax, path)
 
 
 def run_stiffness_sweep(out: Path, scales: tuple[float, ...] = STIFFNESS_SCALES,
