@@ -11,9 +11,10 @@ the force whose joint torque J_v^T F best explains the measured tau (7,) in the 
 operator's hand applies a pure force at the tool (tau = J_v^T F) it returns F exactly; torque components that no
 force at the tool can produce (a moment of the wrist, the redundant arm's null space) are dropped. The gripper is
 not part of the chain (it does not move tool_center) and stays a joint DOF. The task-space operator's hand also
-holds the tool's orientation with a small moment (lerobot_impclone.sim.operator.K_ROT); its J_w^T M part of tau is
-partly attributed to F by the least squares, an error below the RFOB's own on the recorded wiping demos (force RMSE
-against the hand's true force 0.14-0.42 N per axis, against 0.22-0.33 N for a full 6-D wrench fit).
+holds the tool's tilt with a small moment (lerobot_impclone.sim.operator.K_ROT); the least squares attributes part
+of its J_w^T M to F. On a recorded 8 s wiping demo (seed 0) the force RMSE against the hand's true force over the
+wiping phase is 0.30 / 0.54 / 0.34 N (x / y / z), against 0.45 / 0.57 / 0.32 N for a full 6-D wrench fit: the RFOB's
+lag and model error dominate, not the moment.
 
 Task-space EP actions are [x_eq, y_eq, z_eq (m), gripper theta_eq (rad), K_x, K_y, K_z (N/m), gripper K (Nm/rad)],
 named `tool_x.x_eq`, ..., `gripper.theta_eq`, `tool_x.k_eq`, ..., `gripper.k_eq` (TASK_EP_ACTION_NAMES): DESIGN.md's

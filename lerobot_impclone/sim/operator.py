@@ -204,7 +204,7 @@ class TaskSpaceWipeOperator(WipeOperator):
         K_move      60   60   60   0.3       N/m (gripper Nm/rad), reach and lift
         K_press    100  100   75   0.3       press and wipe
 
-    K_z = 75 N/m at a 6 cm depth presses with about 4.5 N (the paper's 4-5 N; seed 0: 4.1 N). K_y drives the strokes
+    K_z = 75 N/m at a 6 cm depth presses with about 4.5 N (the paper's 4-5 N; seed 0, 8 s: 4.2 N). K_y drives the strokes
     against the pad's and both arms' joint friction: at 40 N/m the pad sticks (2 mm of a 16 cm sweep), at 100 N/m
     it sweeps 9 cm. The level felt pad chatters while it slides (contact in 66 % of the wiping phase against 88 %
     for the joint operator, whose wrist tilts the pad onto its edge; seed 0); F_avg averages over it. Tremor: the
