@@ -13,8 +13,8 @@
 `space="task"`: the same steps in task space (the paper's Cartesian condition): the operator's hand is a
 Cartesian spring at the tool (TaskSpaceWipeOperator), the annotation writes [x_eq, K_xyz] plus the gripper
 (PFConfig.task_space()), and EP replays run through the leader's task-space reconstruction (tick_ep_task). The
-recovery report (step 2) is per joint and is skipped; the demo dataset's joint-space truth columns are NaN there
-(the operator's truth, [x, y, z, gripper], stays in the returned demos' episode dicts only).
+recovery report (step 2) is per joint and is skipped; the demo dataset's truth columns hold the Cartesian
+operator's [x, y, z, gripper] truth (`datasets.demos.demo_features("task")`).
 Outputs are named `wipe_*` (joint) or `wipe_task_*` (task).
 
 Whatever the physics gives is reported; the sim parameters are fixed in `lerobot_impclone.sim` before comparing.
@@ -100,8 +100,8 @@ def run_sim_pipeline(
         sim.reset(seed=seed + i)
         episodes.append(record_demo(sim, operator(seed=seed + i, duration=duration), reset=False))
     settings = {"task": "wipe", "board_offset": 0.0, "seeds": [seed + i for i in range(n_demos)], "space": space}
-    demos = write_demo_dataset([_joint_truth_only(ep) for ep in episodes] if task else episodes,
-                               f"local/{name}_demos", out / f"{name}_demos", sim_settings=settings, overwrite=True)
+    demos = write_demo_dataset(episodes, f"local/{name}_demos", out / f"{name}_demos", sim_settings=settings,
+                               overwrite=True, space=space)
     ep_ds = annotate_dataset(f"local/{name}_demos", f"local/{name}_demos_ep", src_root=demos.root,
                              dst_root=out / f"{name}_demos_ep", space=space, config=config, seed=seed,
                              overwrite=True)
@@ -120,12 +120,6 @@ def run_sim_pipeline(
             results.append(ReplayResult(method, offset, force, f_avg(force, phase=phase)))
     _report(results, out, name)
     return results
-
-
-def _joint_truth_only(ep: dict) -> dict:
-    """A task-space demo for the demo dataset, whose truth columns are per joint: NaN there (no joint truth)."""
-    undefined = np.full((len(ep["truth_k"]), N_JOINTS), np.nan)
-    return {**ep, "truth_k": undefined, "truth_theta_eq": undefined}
 
 
 def _report_recovery(episodes: list[dict], ep_ds, out: Path) -> None:

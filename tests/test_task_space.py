@@ -194,3 +194,16 @@ def test_task_space_loop_closes_and_ep_force_varies_less_with_height(task_pipeli
     assert f[("ep", -0.06)] > f[("trajectory", -0.06)]
     rows = (out / "wipe_task_replay.csv").read_text().strip().splitlines()
     assert len(rows) == 1 + 1 + 2 * 3
+
+
+def test_task_space_demo_dataset_keeps_the_cartesian_operators_truth(task_pipeline):
+    from lerobot.datasets import LeRobotDataset
+
+    from lerobot_impclone.constants import TRUTH_K, TRUTH_THETA_EQ
+
+    out, _ = task_pipeline
+    ds = LeRobotDataset("local/wipe_task_demos", root=out / "wipe_task_demos")
+    assert ds.meta.features[TRUTH_K]["names"] == ["tool_x.k_h", "tool_y.k_h", "tool_z.k_h", "gripper.k_h"]
+    assert ds.meta.features[TRUTH_THETA_EQ]["names"][2] == "tool_z.x_h_eq"
+    k = np.stack(ds.hf_dataset.with_format("numpy")[TRUTH_K])
+    assert k.shape[1] == 4 and np.all(np.isfinite(k)) and np.all(k[:, :3] > 10.0)  # N/m, the operator's hand

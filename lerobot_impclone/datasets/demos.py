@@ -11,6 +11,9 @@ Layout (DESIGN.md, Conventions), one frame per 2 ms control tick (500 Hz, no vid
 | `truth.contact_force` | (1,)  | exact tool-board normal force, N                       | `contact_force`    |
 | `truth.phase`         | (1,)  | operator plan phase (0 reach, 1 press/wipe, 2 lift)    | `phase`            |
 
+A task-space operator (`space="task"`) has `truth.k_h` (4,) in N/m for tool_x/y/z and Nm/rad for the gripper
+(names `tool_x.k_h` …) and `truth.theta_h_eq` (4,) in m and rad (names `tool_x.x_h_eq` … `gripper.theta_h_eq`).
+
 Ground truth stays under `truth.*`: `dataset_to_policy_features` ignores it, so no policy ever sees it.
 
 The simulation settings (board offset, seeds, gains, ...) are written to `meta/impclone_sim.json`. LeRobot ignores
@@ -32,14 +35,15 @@ from tqdm import tqdm
 from lerobot_impclone.constants import (
     ACTION,
     FPS,
+    JOINTS,
     OBS_STATE,
     TRAJECTORY_NAMES,
     TRUTH_FORCE,
     TRUTH_K,
     TRUTH_THETA_EQ,
-    names,
 )
 from lerobot_impclone.datasets.staging import staged_dir
+from lerobot_impclone.ep.task_space import TASK_DOFS, TASK_EQ_NAMES
 
 TRUTH_PHASE = "truth.phase"
 SIM_SETTINGS_FILE = "meta/impclone_sim.json"
@@ -50,17 +54,26 @@ def _float_feature(columns: list[str]) -> dict:
     return {"dtype": "float32", "shape": (len(columns),), "names": columns}
 
 
-DEMO_FEATURES: dict[str, dict] = {
-    OBS_STATE: _float_feature(TRAJECTORY_NAMES),
-    ACTION: _float_feature(TRAJECTORY_NAMES),
-    TRUTH_K: _float_feature(names("k_h")),
-    TRUTH_THETA_EQ: _float_feature(names("theta_h_eq")),
-    TRUTH_FORCE: _float_feature(["contact_force"]),
-    TRUTH_PHASE: {"dtype": "int64", "shape": (1,), "names": ["phase"]},
-}
+def demo_features(space: str = "joint") -> dict[str, dict]:
+    """The dataset features of demonstrations whose operator acts in `space`: "joint" (truth per joint, K_h Nm/rad,
+    θ_h_eq rad) or "task" (truth per task DOF tool_x/y/z + gripper: K_h N/m, x_h_eq m; gripper Nm/rad, rad)."""
+    if space == "joint":
+        dofs, eq = list(JOINTS), ["theta_h_eq"] * len(JOINTS)
+    elif space == "task":
+        dofs, eq = list(TASK_DOFS), [e.replace("_eq", "_h_eq") for e in TASK_EQ_NAMES]
+    else:
+        raise ValueError(f"space must be 'joint' or 'task', got {space!r}")
+    return {
+        OBS_STATE: _float_feature(TRAJECTORY_NAMES),
+        ACTION: _float_feature(TRAJECTORY_NAMES),
+        TRUTH_K: _float_feature([f"{d}.k_h" for d in dofs]),
+        TRUTH_THETA_EQ: _float_feature([f"{d}.{e}" for d, e in zip(dofs, eq)]),
+        TRUTH_FORCE: _float_feature(["contact_force"]),
+        TRUTH_PHASE: {"dtype": "int64", "shape": (1,), "names": ["phase"]},
+    }
 
 
-def episode_columns(ep: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+def episode_columns(ep: Mapping[str, np.ndarray], features: Mapping[str, dict]) -> dict[str, np.ndarray]:
     """One `record_demo` episode dict → arrays keyed by dataset feature, each of shape (T, dim)."""
     follower = np.concatenate([ep["follower_theta"], ep["follower_omega"], ep["follower_tau"]], axis=1)
     leader = np.concatenate([ep["leader_theta"], ep["leader_omega"], ep["leader_tau"]], axis=1)
@@ -76,8 +89,8 @@ def episode_columns(ep: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
     if len(set(n_frames.values())) != 1:
         raise ValueError(f"episode arrays disagree on the number of frames: {n_frames}")
     for key, col in cols.items():
-        if col.shape[1:] != DEMO_FEATURES[key]["shape"]:
-            raise ValueError(f"{key}: expected per-frame shape {DEMO_FEATURES[key]['shape']}, got {col.shape[1:]}")
+        if col.shape[1:] != features[key]["shape"]:
+            raise ValueError(f"{key}: expected per-frame shape {features[key]['shape']}, got {col.shape[1:]}")
     return cols
 
 
@@ -89,6 +102,7 @@ def write_demo_dataset(
     push_to_hub: bool = False,
     sim_settings: Mapping | None = None,
     overwrite: bool = False,
+    space: str = "joint",
 ) -> LeRobotDataset:
     """Write demonstrations as a LeRobot v3 dataset at 500 Hz and return it loaded from `root`.
 
@@ -103,11 +117,12 @@ def write_demo_dataset(
         sim_settings: JSON-serialisable simulation settings (board_offset in m, seeds, gains, ...) saved as
             `meta/impclone_sim.json`.
         overwrite: replace an existing `root` (only after the new dataset is complete); otherwise raise.
+        space: where the operator's truth lives, "joint" or "task" (`demo_features`).
     """
     if not episodes:
         raise ValueError("no episodes to write")
     with staged_dir(root, overwrite) as tmp_root:
-        _build(episodes, repo_id, tmp_root, task, sim_settings or {})
+        _build(episodes, repo_id, tmp_root, task, sim_settings or {}, demo_features(space))
     dataset = LeRobotDataset(repo_id, root=root)
     if push_to_hub:
         dataset.push_to_hub()
@@ -131,15 +146,15 @@ def _episode_buffer(cols: dict[str, np.ndarray], episode_index: int, task: str) 
     }
 
 
-def _build(episodes, repo_id: str, root: Path, task: str, sim_settings: Mapping) -> None:
+def _build(episodes, repo_id: str, root: Path, task: str, sim_settings: Mapping, features: dict) -> None:
     dataset = LeRobotDataset.create(
-        repo_id, FPS, features=DEMO_FEATURES, root=root, robot_type=ROBOT_TYPE, use_videos=False
+        repo_id, FPS, features=features, root=root, robot_type=ROBOT_TYPE, use_videos=False
     )
     bars = datasets.is_progress_bar_enabled()
     datasets.disable_progress_bars()  # LeRobot maps every row through `datasets`; our bar counts episodes
     try:
         for ep in tqdm(episodes, desc="writing episodes", unit="ep"):
-            dataset.save_episode(episode_data=_episode_buffer(episode_columns(ep), dataset.meta.total_episodes, task))
+            dataset.save_episode(episode_data=_episode_buffer(episode_columns(ep, features), dataset.meta.total_episodes, task))
     finally:
         dataset.finalize()
         if bars:
