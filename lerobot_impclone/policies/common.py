@@ -4,11 +4,12 @@ pre/post pipelines, and the masked next-action MSE.
 Both policies read the follower's `observation.state` = [θ(8), ω(8), τ̂(8)] and predict the leader's action one
 decision ahead, either the trajectory [θ, ω, τ̂] (24-D) or the EP action [θ_eq(8), K_eq(8)] (16-D).
 
-Time input (`time_input`, default on). Each demonstration starts at rest, and for its first ~0.5 s the operator's
-equilibrium point moves away from home while static friction still holds both arms: the follower state is the same
-at t = 0 and t = 0.5 s while the target action differs. A state-only policy learns the average and, in closed loop,
-stays at home for ever (docs/policies.md shows it). So the time since the episode's start, t (s, divided by
-TIME_SCALE_S), is a 25th input channel: in training from the dataset's `timestamp` (LeRobot keeps it through the
+Time input (`time_input`, default on). Each demonstration starts at rest: for its first ~0.6 s the operator's
+equilibrium point moves away from home while static friction still holds both arms, and the only trace of that in
+the follower state is its τ̂ growing (0 -> 0.2 Nm at J2) as the operator's push reaches it through the force channel.
+A state-only policy learns "start when τ̂ rises"; in closed loop τ̂ rises only if the policy itself pushes, so it
+waits at home for ever (docs/policies.md). The time since the episode's start, t (s, divided by TIME_SCALE_S), is
+therefore a 25th input channel: in training from the dataset's `timestamp` (LeRobot keeps it through the
 processors) shifted by each window entry's frame offset and clamped at 0 as LeRobot clamps the states; at inference
 from the policy's own decision counter, t_k = k · frame_stride · 2 ms. The env's decision period must therefore be
 frame_stride ticks (its default 5 = the policies' default).
@@ -43,7 +44,7 @@ from torch import Tensor
 from lerobot_impclone.constants import CONTROL_DT
 
 TIMESTAMP = "timestamp"  # s since the episode's start, one per sample, as LeRobotDataset returns it
-TIME_SCALE_S = 10.0  # s: the time input is t / TIME_SCALE_S, O(1) over a demonstration
+TIME_SCALE_S = 1.0  # s: the time input is t / TIME_SCALE_S, O(1) over the ~1 s before the arms break away
 K_EQ_SUFFIX = ".k_eq"
 K_FLOOR = 1e-6  # Nm/rad: clamp before log; the estimator's own lower bound is 0.01 Nm/rad
 _ORDER_STATS = ("min", "max", "q01", "q10", "q50", "q90", "q99")
