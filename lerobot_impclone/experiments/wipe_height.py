@@ -277,10 +277,12 @@ def plot_stiffness_sweep(results: list[CloneResult], path: Path) -> None:
     for m in results[0].methods:
         s = [r.slopes(m.label, lo, hi) for r in results]
         ax.errorbar(scales, [v.mean() for v in s], yerr=[sample_std(v) for v in s], fmt="o-", capsize=3,
-                    label=m.label)
+                    label=m.label, color=METHOD_COLORS.get(m.kind, "C0"))
     spring = BilateralGains().replay_stiffness(1.0)[1]
     ax.axvline(spring / K_PRESS[1], color="gray", ls=":", lw=1, label="J2: K_press = J Kp / Kf")
     ax.set_xscale("log")
+    ax.set_xticks(scales, [f"{x:g}" for x in scales])
+    ax.minorticks_off()
     ax.set_xlabel("operator press-stiffness scale s (K_PRESS x s, press depth / s)")
     ax.set_ylabel(f"force-height slope {lo * 100:+g}...{hi * 100:+g} cm [N/cm]")
     ax.set_title("Where EP wins: slope vs operator stiffness (joint space)")
