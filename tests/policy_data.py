@@ -64,7 +64,9 @@ def make_dataset(
 
 
 SMALL_CONFIGS = {  # small windows keep the tests fast; the defaults are documented in the configs
-    "ilbit": lambda **kw: ILBiTConfig(**{"device": "cpu", "push_to_hub": False, "n_obs_steps": 4, "frame_stride": 2, **kw}),
+    "ilbit": lambda **kw: ILBiTConfig(
+        **{"device": "cpu", "push_to_hub": False, "n_obs_steps": 4, "frame_stride": 2, **kw}
+    ),
     "mamba_bilateral": lambda **kw: MambaBilateralConfig(
         **{"device": "cpu", "push_to_hub": False, "sequence_length": 12, "frame_stride": 2, **kw}
     ),

@@ -24,7 +24,8 @@ def ep_dataset(tmp_path_factory):
 def motion_copy_checkpoint(dataset, path):
     cfg = MotionCopyConfig(device="cpu", push_to_hub=False, dataset_repo_id=dataset.repo_id,
                            dataset_root=str(dataset.root), frame_stride=5)
-    for part in (make_policy(cfg, ds_meta=dataset.meta), *make_pre_post_processors(cfg, dataset_stats=dataset.meta.stats)):
+    policy = make_policy(cfg, ds_meta=dataset.meta)
+    for part in (policy, *make_pre_post_processors(cfg, dataset_stats=dataset.meta.stats)):
         part.save_pretrained(path)
     return path
 

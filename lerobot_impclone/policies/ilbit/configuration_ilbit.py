@@ -12,7 +12,8 @@ from ..common import BilateralPolicyConfig, strided_window
 class ILBiTConfig(BilateralPolicyConfig):
     """ILBiT (Kobayashi et al. 2024, arXiv 2401.16653): imitation learning for bilateral control with a Transformer.
 
-    Input: the last `n_obs_steps` follower states [θ(8) rad, ω(8) rad/s, τ̂(8) Nm], `frame_stride` frames apart.
+    Input: the last `n_obs_steps` follower states [θ(8) rad, ω(8) rad/s, τ̂(8) Nm], `frame_stride` frames apart,
+    each with its time since the episode's start (s) when `time_input` (see policies/common.py).
     Output: the leader's action `frame_stride` frames (one decision) ahead: the trajectory [θ, ω, τ̂] or the EP
     action [θ_eq (rad), K_eq (Nm/rad)]; its size comes from the dataset's `action` feature.
 

@@ -14,8 +14,9 @@ class MambaBilateralConfig(BilateralPolicyConfig):
     one Mamba block, SSM state size 4, A fixed to diag[−0.5, −0.2, −0.08, −0.032], dropout keep probability 0.75.
 
     Reading of "one input and three output linear layers (n_i=1, n=3, n_o=1)": n_i = 1 linear input layer
-    (24 -> d_model), n = 3 linear layers in the output head (d_model -> d_model -> d_model -> A, SiLU between),
-    n_o = 1 output, the next action. The Mamba block (Gu & Dao 2023) sits between them with a pre-norm residual.
+    (24 + 1 time channel -> d_model), n = 3 linear layers in the output head (d_model -> d_model -> d_model -> A,
+    SiLU between), n_o = 1 output, the next action. The Mamba block (Gu & Dao 2023) sits between them with a
+    pre-norm residual.
 
     The model is causal: trained on windows of `sequence_length` decisions with a target at every step (the
     leader's action one decision ahead), run at inference one decision at a time with its SSM state and conv
