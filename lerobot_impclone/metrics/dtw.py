@@ -55,6 +55,6 @@ def dtw_rmse(test, reference, flip_reference_sign: bool = False, resample: bool 
         s = resample_linear(s, r.shape[0])
     out = np.empty(s.shape[1])
     for d in range(s.shape[1]):
-        path = np.asarray(dtw.warping_path(r[:, d], s[:, d]))  # pairs (i into reference, j into test)
+        path = np.asarray(dtw.warping_path(r[:, d], s[:, d], use_c=True))  # (i into reference, j into test)
         out[d] = np.sqrt(np.mean((s[path[:, 1], d] - r[path[:, 0], d]) ** 2))
     return out
