@@ -81,6 +81,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--duration", type=float, default=15.0, help="sim: seconds per demonstration (the paper's ~15 s)")
     p.add_argument("--steps", type=int, default=2500, help="synthetic: frames per episode (500 Hz)")
     p.add_argument("--offsets", type=float, nargs="+", default=[-0.06, 0.0, 0.06], help="sim: board offsets, m")
+    p.add_argument("--space", choices=("joint", "task"), default="joint",
+                   help="sim: joint-space EP (the default) or the Cartesian variant")
     p.add_argument("--particles", type=int, default=PFConfig().n_particles)
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
@@ -91,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
         from lerobot_impclone.pipeline import run_sim_pipeline
 
         run_sim_pipeline(args.out, n_demos=args.episodes, offsets=tuple(args.offsets), n_particles=args.particles,
-                         seed=args.seed, duration=args.duration)
+                         seed=args.seed, duration=args.duration, space=args.space)
     return 0
 
 
