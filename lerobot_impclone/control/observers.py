@@ -81,27 +81,23 @@ class DisturbanceObserver:
         return self.out
 
 
-class ReactionForceObserver:
+class ReactionForceObserver(DisturbanceObserver):
     """RFOB: external torque estimate tau_ext_hat (n,) Nm, positive along the joint axis.
 
-    inertia: nominal J (n,) kg m^2; cutoff: g_r rad/s. update() takes the applied motor torque tau_m (n,) Nm,
-    omega (n,) rad/s and tau_model (n,) Nm, the identified torque the joint needs against gravity and friction.
+    The DOB's estimate of what the motor torque does not explain, once the identified internal torque is taken out
+    of the motor torque, with the sign of an external torque. inertia: nominal J (n,) kg m^2; cutoff: g_r rad/s.
+    update() takes the applied motor torque tau_m (n,) Nm, omega (n,) rad/s and tau_model (n,) Nm, the identified
+    torque the joint needs against gravity and friction.
     """
 
     def __init__(self, inertia: np.ndarray, cutoff: np.ndarray | float, dt: float):
-        n = len(inertia)
-        self.jg = np.asarray(inertia, float) * cutoff
-        self.filter = LowPass(cutoff, dt, n)
-        self.out = np.zeros(n)
-        self._x = np.zeros(n)
+        super().__init__(inertia, cutoff, dt)
+        self._net = np.zeros(len(inertia))
 
     def reset(self) -> None:
-        self.filter.reset()
-        self.out[:] = 0.0
+        super().reset(0.0)
 
     def update(self, tau_m: np.ndarray, omega: np.ndarray, tau_model: np.ndarray) -> np.ndarray:
-        np.multiply(self.jg, omega, out=self._x)
-        self._x += tau_m
-        self._x -= tau_model
-        np.subtract(self.jg * omega, self.filter.update(self._x), out=self.out)
+        np.subtract(tau_m, tau_model, out=self._net)
+        np.negative(super().update(self._net, omega), out=self.out)
         return self.out
