@@ -91,13 +91,18 @@ def test_synthetic_wall_holds_contact_and_is_seeded():
 
 
 def test_estimator_modules_import_only_numpy_numba_and_stdlib():
-    """The EP estimator and DTW metric must stay usable without torch, LeRobot or gymnasium."""
+    """The EP estimator and DTW metric must stay usable without torch, LeRobot or gymnasium.
+
+    The task-space signals use the analytic kinematics, itself checked here to import NumPy only.
+    """
     import ast
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1] / "lerobot_impclone"
     allowed = {"numpy", "numba", "dtaidistance", "dataclasses", "statistics", "time", "math"}
-    files = sorted((root / "ep").glob("*.py")) + [root / "metrics" / "__init__.py", root / "metrics" / "dtw.py"]
+    internal = {"lerobot_impclone.sim.kinematics"}
+    files = sorted((root / "ep").glob("*.py")) + [root / "metrics" / "__init__.py", root / "metrics" / "dtw.py",
+                                                   root / "sim" / "kinematics.py"]
     for path in files:
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.Import):
@@ -106,4 +111,4 @@ def test_estimator_modules_import_only_numpy_numba_and_stdlib():
                 names = [node.module]
             else:
                 continue
-            assert {n.split(".")[0] for n in names} <= allowed, (path.name, names)
+            assert {n.split(".")[0] for n in names if n not in internal} <= allowed, (path.name, names)
