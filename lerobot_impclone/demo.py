@@ -48,6 +48,7 @@ def synthetic_demos(n_episodes: int = 2, n_steps: int = 2000, seed: int = 0) -> 
 def run_synthetic(out: Path, n_episodes: int, n_steps: int, n_particles: int, seed: int) -> dict:
     """Synthetic demos -> LeRobot dataset -> EP dataset; prints the recovery table, writes a PNG, returns the summary."""
     from lerobot_impclone.datasets.annotate import annotate_dataset
+    from lerobot_impclone.datasets.columns import episode_arrays
     from lerobot_impclone.datasets.demos import write_demo_dataset
 
     episodes, syn = synthetic_demos(n_episodes, n_steps, seed)
@@ -57,7 +58,7 @@ def run_synthetic(out: Path, n_episodes: int, n_steps: int, n_particles: int, se
         "local/synthetic_demos", "local/synthetic_demos_ep", src_root=src_root, dst_root=dst_root,
         config=PFConfig(n_particles=n_particles), seed=seed, overwrite=True,
     )
-    action = np.stack(ep_ds.hf_dataset.with_format("numpy")[ACTION]).reshape(n_episodes, n_steps, -1)
+    action = np.stack(episode_arrays(ep_ds, ACTION))
     n = len(JOINTS)
     theta_eq, k_eq = action[..., :n], action[..., n:]
     mask = np.zeros(syn.theta.shape[:2], dtype=bool)

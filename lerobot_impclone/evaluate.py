@@ -54,16 +54,14 @@ def torque_reference(repo_id: str, root: str | Path | None) -> np.ndarray:
     """Mean leader-torque trajectory of a demonstration (or EP) dataset, (500, 8) Nm."""
     from lerobot.datasets import LeRobotDataset
 
+    from lerobot_impclone.datasets.columns import episode_arrays
     from lerobot_impclone.metrics import reference_trajectory
 
     ds = LeRobotDataset(repo_id, root=root)
     key = EP_SOURCE_ACTION if EP_SOURCE_ACTION in ds.meta.features else ACTION
     if ds.meta.features[key]["shape"] != (3 * N_JOINTS,):
         raise ValueError(f"'{key}' of {repo_id} is not a leader [θ, ω, τ] action; no torque reference in it")
-    column = np.stack(ds.hf_dataset.with_format("numpy")[key])
-    episodes = ds.meta.episodes
-    taus = [column[ep["dataset_from_index"] : ep["dataset_to_index"], 2 * N_JOINTS :] for ep in episodes]
-    return reference_trajectory(taus)
+    return reference_trajectory([a[:, 2 * N_JOINTS :] for a in episode_arrays(ds, key)])
 
 
 def run_episode(env, policy, pre, post, seed: int) -> tuple[dict, np.ndarray]:

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from lerobot_impclone.constants import ACTION, N_JOINTS
+from lerobot_impclone.datasets.columns import episode_arrays
 
 METHODS = ("demo", "ep", "trajectory")
 SPACES = ("joint", "task")
@@ -64,12 +65,6 @@ def replay(sim, method: str, actions: np.ndarray, seed: int, space: str = "joint
         execute_tick(sim, mode, a)
         force[t] = sim.contact_force()
     return force
-
-
-def _episode_column(dataset, key: str, episode: int) -> np.ndarray:
-    ep = dataset.meta.episodes[episode]
-    lo, hi = ep["dataset_from_index"], ep["dataset_to_index"]
-    return np.stack(dataset.hf_dataset.with_format("numpy")[key][lo:hi])
 
 
 def run_sim_pipeline(
@@ -110,7 +105,7 @@ def run_sim_pipeline(
         _report_recovery(episodes, ep_ds, out)
     demo0 = episodes[0]
     phase = np.asarray(demo0["phase"])
-    actions = {"ep": _episode_column(ep_ds, ACTION, 0), "trajectory": _episode_column(demos, ACTION, 0)}
+    actions = {"ep": episode_arrays(ep_ds, ACTION)[0], "trajectory": episode_arrays(demos, ACTION)[0]}
     results = [ReplayResult("demo", 0.0, np.asarray(demo0["contact_force"]),
                             f_avg(np.asarray(demo0["contact_force"]), phase=phase))]
     for offset in offsets:
@@ -128,7 +123,7 @@ def _report_recovery(episodes: list[dict], ep_ds, out: Path) -> None:
     from lerobot_impclone.recovery import plot_recovery, recovery_table
 
     n = N_JOINTS
-    action = np.stack([_episode_column(ep_ds, ACTION, e) for e in range(len(episodes))])
+    action = np.stack(episode_arrays(ep_ds, ACTION))
     stack = {key: np.stack([ep[key] for ep in episodes]) for key in
              ("truth_k", "truth_theta_eq", "leader_theta", "leader_tau", "phase")}
     lines, _ = recovery_table(action[..., n:], action[..., :n], stack["truth_k"], stack["truth_theta_eq"],

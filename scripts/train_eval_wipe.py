@@ -134,11 +134,11 @@ def demo_f_avg(demos: Path) -> float:
     from lerobot.datasets import LeRobotDataset
 
     from lerobot_impclone.constants import TRUTH_FORCE
+    from lerobot_impclone.datasets.columns import episode_arrays
     from lerobot_impclone.metrics.force import f_avg
 
     ds = LeRobotDataset("local/wipe_demos", root=demos)
-    force = np.stack(ds.hf_dataset.with_format("numpy")[TRUTH_FORCE]).reshape(-1)
-    return float(np.mean([f_avg(force[ep["dataset_from_index"] : ep["dataset_to_index"]]) for ep in ds.meta.episodes]))
+    return float(np.mean([f_avg(force.reshape(-1)) for force in episode_arrays(ds, TRUTH_FORCE)]))
 
 
 def write_results(out: Path, rows: list[dict], demo: float) -> None:
