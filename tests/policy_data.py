@@ -63,13 +63,10 @@ def make_dataset(
     return LeRobotDataset(repo_id, root=root)
 
 
-SMALL_CONFIGS = {  # small windows keep the tests fast; the defaults are documented in the configs
-    "ilbit": lambda **kw: ILBiTConfig(
-        **{"device": "cpu", "push_to_hub": False, "n_obs_steps": 4, "frame_stride": 2, **kw}
-    ),
-    "mamba_bilateral": lambda **kw: MambaBilateralConfig(
-        **{"device": "cpu", "push_to_hub": False, "sequence_length": 12, "frame_stride": 2, **kw}
-    ),
+_SMALL = {"device": "cpu", "push_to_hub": False, "frame_stride": 2, "chunk_size": 4, "n_action_steps": 2}
+SMALL_CONFIGS = {  # small windows and chunks keep the tests fast; the defaults are documented in the configs
+    "ilbit": lambda **kw: ILBiTConfig(**{**_SMALL, "n_obs_steps": 4, **kw}),
+    "mamba_bilateral": lambda **kw: MambaBilateralConfig(**{**_SMALL, "sequence_length": 12, **kw}),
 }
 
 

@@ -13,7 +13,7 @@ from lerobot.utils.constants import ACTION, OBS_STATE
 import lerobot_impclone.plugin  # noqa: F401  (registers the policies)
 from lerobot_impclone.constants import CONTROL_DT
 from lerobot_impclone.policies import ILBiTConfig, MambaBilateralConfig, MotionCopyConfig
-from lerobot_impclone.policies.common import log_space_stats
+from lerobot_impclone.policies.common import chunked, log_space_stats
 from policy_data import SMALL_CONFIGS, batches, build, make_dataset, train
 
 torch.set_num_threads(1)
@@ -49,12 +49,35 @@ def test_config_round_trip(policy_type, tmp_path):
     assert get_policy_class(policy_type).name == policy_type
 
 
-def test_windows_are_strided_and_one_decision_ahead():
-    ilbit, mamba = ILBiTConfig(n_obs_steps=3, frame_stride=5), MambaBilateralConfig(sequence_length=3, frame_stride=5)
+def test_windows_are_strided_and_chunks_start_one_decision_ahead():
+    one = {"chunk_size": 1, "n_action_steps": 1}
+    ilbit = ILBiTConfig(n_obs_steps=3, frame_stride=5, **one)
+    mamba = MambaBilateralConfig(sequence_length=3, frame_stride=5, **one)
     assert ilbit.observation_delta_indices == [-10, -5, 0] and ilbit.action_delta_indices == [5]
     assert mamba.observation_delta_indices == [-10, -5, 0] and mamba.action_delta_indices == [-5, 0, 5]
+    chunks = {"chunk_size": 3, "n_action_steps": 2}
+    assert ILBiTConfig(n_obs_steps=3, frame_stride=5, **chunks).action_delta_indices == [5, 10, 15]
+    # step i of a Mamba window (offsets -10, -5, 0) needs the chunk [o_i + 5, o_i + 10, o_i + 15]
+    assert MambaBilateralConfig(sequence_length=3, frame_stride=5, **chunks).action_delta_indices == [-5, 0, 5, 10, 15]
     assert MambaBilateralConfig().optimizer_lr == ILBiTConfig().optimizer_lr == 1e-3
     assert MambaBilateralConfig().dropout == 0.25
+    with pytest.raises(ValueError, match="n_action_steps"):
+        ILBiTConfig(chunk_size=4, n_action_steps=5)
+
+
+def test_chunked_targets_are_the_actions_after_each_step(datasets):
+    """The chunk the loss compares with step i of a Mamba window is the dataset's actions 1..chunk_size decisions
+    after that step's frame (read back from the dataset by absolute index, not through the windowing)."""
+    policy, pre, _, windowed = build("mamba_bilateral", datasets["ep"])
+    cfg = policy.config
+    frame = 60  # inside episode 0, far enough from its ends that nothing is padded
+    targets = chunked(windowed[frame][ACTION][None], cfg.chunk_size)[0]  # (L, H, 16)
+    assert targets.shape == (cfg.sequence_length, cfg.chunk_size, 16)
+    for i, offset in enumerate(cfg.observation_delta_indices):
+        for j in range(cfg.chunk_size):
+            expected = datasets["ep"][frame + offset + cfg.frame_stride * (j + 1)][ACTION]
+            torch.testing.assert_close(targets[i, j], expected)
+    torch.testing.assert_close(chunked(torch.arange(5.0)[None], 3)[0], torch.tensor([[0.0, 1, 2], [1, 2, 3], [2, 3, 4]]))
 
 
 @pytest.mark.parametrize("action_space", ["trajectory", "ep"])
@@ -88,19 +111,24 @@ def test_save_load_gives_identical_actions(policy_type, datasets, tmp_path):
 
 
 def test_mamba_recurrent_step_equals_parallel_scan():
+    """select_action (recurrent step, action queue) against the parallel scan over the same 40 decisions: decision k
+    executes entry k − k0 of the chunk the scan gives at the last refill k0 = n_action_steps · ⌊k / n_action_steps⌋."""
     torch.manual_seed(0)
-    cfg = MambaBilateralConfig(device="cpu", log_k_indices=[])
+    cfg = MambaBilateralConfig(device="cpu", log_k_indices=[], chunk_size=6, n_action_steps=4)
     cfg.input_features = {OBS_STATE: PolicyFeature(FeatureType.STATE, (24,))}
     cfg.output_features = {ACTION: PolicyFeature(FeatureType.ACTION, (16,))}
     policy = get_policy_class("mamba_bilateral")(cfg).eval()
     window = torch.randn(3, 40, 24) * 2  # 40 steps from the episode's start: several scan chunks
     end = torch.full((3,), 39 * cfg.frame_stride * CONTROL_DT)  # s, the last step's time
-    parallel = policy.predict_action_chunk({OBS_STATE: window, "timestamp": end})
+    parallel = policy.model(window, policy.window_times({OBS_STATE: window, "timestamp": end}))  # (3, 40, 6, 16)
+    torch.testing.assert_close(policy.predict_action_chunk({OBS_STATE: window, "timestamp": end}), parallel[:, -1])
     policy.reset()
     recurrent = torch.stack([policy.select_action({OBS_STATE: window[:, t]}) for t in range(40)], dim=1)
-    torch.testing.assert_close(recurrent, parallel, rtol=1e-5, atol=1e-5)
+    refill = [cfg.n_action_steps * (k // cfg.n_action_steps) for k in range(40)]
+    expected = torch.stack([parallel[:, k0, k - k0] for k, k0 in enumerate(refill)], dim=1)
+    torch.testing.assert_close(recurrent, expected, rtol=1e-5, atol=1e-5)
     policy.reset()
-    torch.testing.assert_close(policy.select_action({OBS_STATE: window[:, 0]}), parallel[:, 0], rtol=1e-5, atol=1e-5)
+    torch.testing.assert_close(policy.select_action({OBS_STATE: window[:, 0]}), parallel[:, 0, 0], rtol=1e-5, atol=1e-5)
     assert not any(name.endswith(".a") for name, _ in policy.named_parameters())  # A is fixed
     torch.testing.assert_close(policy.model.block.a[0], torch.tensor([-0.5, -0.2, -0.08, -0.032]))
 
@@ -135,12 +163,15 @@ def test_ilbit_closed_loop_sees_the_training_windows(datasets):
     window clamped at the episode's start and its timestamp), so the closed loop starts where the demos start."""
     policy, pre, _, windowed = build("ilbit", datasets["ep"])
     policy.eval()
-    frames = range(0, 30, policy.config.frame_stride)  # episode 0 starts at frame 0
+    n = policy.config.n_action_steps
+    frames = range(0, 40, policy.config.frame_stride)  # episode 0 starts at frame 0
     online = torch.cat([policy.select_action(pre({OBS_STATE: windowed[t][OBS_STATE][-1]})) for t in frames])
     batches_ = [pre(torch.utils.data.default_collate([windowed[t]])) for t in frames]
-    offline = torch.cat([policy.predict_action_chunk(b)[:, 0] for b in batches_])
+    chunks = [policy.predict_action_chunk(b)[0] for b in batches_]  # (chunk_size, 16) each
+    # decision k executes entry k mod n of the chunk predicted at the last refill, decision n ⌊k / n⌋
+    offline = torch.stack([chunks[n * (k // n)][k % n] for k in range(len(frames))])
     torch.testing.assert_close(online, offline)
-    assert offline[0].ne(offline[1]).any()  # the model does read the window
+    assert chunks[0].ne(chunks[n]).any()  # the model does read the window
 
 
 def test_push_to_hub_up_to_the_network_and_load_back(datasets, tmp_path, monkeypatch):

@@ -129,7 +129,7 @@ def write_demo_dataset(
     return dataset
 
 
-def _episode_buffer(cols: dict[str, np.ndarray], episode_index: int, task: str) -> dict:
+def episode_buffer(cols: dict[str, np.ndarray], episode_index: int, task: str) -> dict:
     """A whole episode in the form `save_episode(episode_data=...)` takes (what `add_frame` would have built frame
     by frame: 500 Hz episodes are long, and per-frame adds cost ~1 ms each). `index` and `task_index` are
     placeholders that `save_episode` overwrites."""
@@ -154,7 +154,7 @@ def _build(episodes, repo_id: str, root: Path, task: str, sim_settings: Mapping,
     datasets.disable_progress_bars()  # LeRobot maps every row through `datasets`; our bar counts episodes
     try:
         for ep in tqdm(episodes, desc="writing episodes", unit="ep"):
-            dataset.save_episode(episode_data=_episode_buffer(episode_columns(ep, features), dataset.meta.total_episodes, task))
+            dataset.save_episode(episode_data=episode_buffer(episode_columns(ep, features), dataset.meta.total_episodes, task))
     finally:
         dataset.finalize()
         if bars:

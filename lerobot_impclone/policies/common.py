@@ -1,8 +1,18 @@
 """What the learned bilateral policies (ILBiT, Mamba) share: the config base, the log-K processor step, the
-pre/post pipelines, and the masked next-action MSE.
+pre/post pipelines, the masked MSE over action chunks and the action queue.
 
-Both policies read the follower's `observation.state` = [θ(8), ω(8), τ̂(8)] and predict the leader's action one
-decision ahead, either the trajectory [θ, ω, τ̂] (24-D) or the EP action [θ_eq(8), K_eq(8)] (16-D).
+Both policies read the follower's `observation.state` = [θ(8), ω(8), τ̂(8)] and predict the leader's actions for
+the next `chunk_size` decisions, either the trajectory [θ, ω, τ̂] (24-D) or the EP action [θ_eq(8), K_eq(8)] (16-D),
+and execute the first `n_action_steps` of each chunk before deciding again (chunk_size = n_action_steps = 1 is
+next-action imitation, as ILBiT and the paper do).
+
+Action chunks (defaults 50 decisions predicted, 25 executed = 0.5 s / 0.25 s). Next-action imitation of the EP
+action collapses in closed loop: θ_eq one decision ahead is almost a function of the follower's current state, and
+the start of each push shows in the data only through the follower's reaction to it (τ̂, the light gripper's
+velocity), so the learned policy waits for a reaction only its own push could cause and holds the arm at home
+(docs/policies.md records what was tried). A chunk must say where θ_eq goes over the next 0.5 s, which the current
+state does not give away, and executing a quarter second of it open loop makes the push happen; the EP action's
+impedance absorbs the contact in between, as Motion Copy of the whole episode shows.
 
 Time input (`time_input`, default on). Each demonstration starts at rest: for its first ~0.6 s the operator's
 equilibrium point moves away from home while static friction still holds both arms, and the only trace of that in
@@ -23,6 +33,8 @@ quantiles exactly (log is monotone), mean and std by log-normal moment matching 
 conditioned the targets are, never whether the round trip is exact. exp makes every executed K positive.
 """
 
+from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -63,8 +75,10 @@ class BilateralPolicyConfig(PreTrainedConfig):
         frame_stride: dataset frames (2 ms each) per policy decision. One env step is one decision, so set it to the
             env's decision period / 2 ms. Default 5 = 10 ms = 100 Hz, ILBiT's own rate (Kobayashi et al. 2024);
             the Impedance Cloning paper inferred every ~100 ms over UDP (`frame_stride=50`), a communication limit,
-            not the model's. Observation windows are strided by it and the target is the leader's action
-            `frame_stride` frames ahead (the command for the next decision).
+            not the model's. Observation windows are strided by it and the targets are the leader's actions
+            `frame_stride`, 2 `frame_stride`, ... frames ahead (the commands for the next decisions).
+        chunk_size: decisions predicted at once (the targets of one sample).
+        n_action_steps: decisions of each chunk executed before the policy predicts again (≤ chunk_size).
         time_input: feed the time since the episode's start as an extra input channel (module docstring); False
             gives the paper's state-only input.
         log_k_indices: action entries that are stiffness K_eq (Nm/rad), learned as log K. None: filled from the
@@ -76,6 +90,8 @@ class BilateralPolicyConfig(PreTrainedConfig):
     """
 
     frame_stride: int = 5
+    chunk_size: int = 50
+    n_action_steps: int = 25
     time_input: bool = True
     log_k_indices: list[int] | None = None
     optimizer_lr: float = 1e-3
@@ -94,6 +110,11 @@ class BilateralPolicyConfig(PreTrainedConfig):
         super().__post_init__()
         if self.frame_stride < 1:
             raise ValueError(f"frame_stride must be >= 1, got {self.frame_stride}")
+        if not 1 <= self.n_action_steps <= self.chunk_size:
+            raise ValueError(
+                f"need 1 <= n_action_steps <= chunk_size, got n_action_steps={self.n_action_steps}, "
+                f"chunk_size={self.chunk_size}"
+            )
 
     def set_dataset_feature_metadata(self, features: dict[str, dict]) -> None:
         """Called by `make_policy` with the dataset's features: finds the K_eq entries of the action."""
@@ -217,10 +238,17 @@ def with_time(states: Tensor, times: Tensor | None) -> Tensor:
     return torch.cat([states, (times / TIME_SCALE_S).to(states.dtype)[..., None]], dim=-1)
 
 
-class NextActionRegressionMixin:
-    """`forward`, `get_optim_params` and the decision clock of a policy whose `self.model(states, times)` maps a
-    normalised observation window (B, T_obs, 24) and its times (B, T_obs) s (None without `time_input`) to
-    predicted actions (B, T_act, A) aligned with `batch[ACTION]` (B, T_act, A)."""
+def chunked(sequence: Tensor, chunk_size: int) -> Tensor:
+    """(B, T + chunk_size − 1, ...) entries one decision apart -> (B, T, chunk_size, ...): the chunk of every step."""
+    windows = sequence.unfold(1, chunk_size, 1)  # (B, T, ..., chunk_size)
+    return windows.movedim(-1, 2)
+
+
+class ActionChunkMixin:
+    """`forward`, `get_optim_params`, the decision clock and the action queue of a policy whose
+    `self.model(states, times)` maps a normalised observation window (B, T_obs, 24) and its times (B, T_obs) s (None
+    without `time_input`) to action chunks (B, T, chunk_size, A), one per output step; `batch[ACTION]` holds the
+    actions (B, T + chunk_size − 1, A) one decision apart that those chunks cover."""
 
     def get_optim_params(self):
         return self.parameters()
@@ -243,11 +271,28 @@ class NextActionRegressionMixin:
         """Model input width: the state's, plus one for the time channel."""
         return self.config.robot_state_feature.shape[0] + int(self.config.time_input)
 
+    def reset_queue(self) -> None:
+        """Empty the queue of actions still to execute and restart the decision clock (start of an episode)."""
+        self._queue: deque[Tensor] = deque()
+        self._decision = 0
+
+    def next_action(self, chunk: Callable[[], Tensor]) -> Tensor:
+        """(B, A): the next queued action, refilled with the first `n_action_steps` of `chunk()` (B, chunk_size, A)
+        when empty; advances the decision clock."""
+        if not self._queue:
+            self._queue.extend(chunk()[:, : self.config.n_action_steps].unbind(1))
+        self._decision += 1
+        return self._queue.popleft()
+
     def forward(self, batch: dict[str, Tensor], reduction: str = "mean") -> tuple[Tensor, dict[str, float]]:
-        """Masked MSE (the paper's loss) over the non-padded action targets."""
-        prediction = self.model(batch[OBS_STATE], self.window_times(batch))
-        err = (prediction - batch[ACTION]).pow(2).mean(-1)  # (B, T_act)
-        valid = torch.ones_like(err) if "action_is_pad" not in batch else (~batch["action_is_pad"]).to(err.dtype)
+        """Masked MSE (the paper's loss) over the non-padded action targets of every chunk."""
+        prediction = self.model(batch[OBS_STATE], self.window_times(batch))  # (B, T, H, A)
+        target = chunked(batch[ACTION], self.config.chunk_size)
+        err = (prediction - target).pow(2).mean(-1).flatten(1)  # (B, T·H)
+        if "action_is_pad" in batch:
+            valid = (~chunked(batch["action_is_pad"], self.config.chunk_size)).flatten(1).to(err.dtype)
+        else:
+            valid = torch.ones_like(err)
         per_sample = (err * valid).sum(-1) / valid.sum(-1).clamp_min(1.0)
         loss = (err * valid).sum() / valid.sum().clamp_min(1.0)
         return (per_sample if reduction == "none" else loss), {"mse": loss.item()}
@@ -256,3 +301,9 @@ class NextActionRegressionMixin:
 def strided_window(length: int, stride: int) -> list[int]:
     """Frame offsets of a causal window of `length` samples ending at the current frame: [-(length-1)s, ..., 0]."""
     return [stride * (i - length + 1) for i in range(length)]
+
+
+def chunk_targets(window: list[int], stride: int, chunk_size: int) -> list[int]:
+    """Frame offsets of the actions covering the chunks of every step of `window` (frame offsets `stride` apart):
+    from one decision after its first entry to `chunk_size` decisions after its last."""
+    return [window[0] + stride * (i + 1) for i in range(len(window) + chunk_size - 1)]

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 from lerobot.configs import PreTrainedConfig
 
-from ..common import BilateralPolicyConfig, strided_window
+from ..common import BilateralPolicyConfig, chunk_targets, strided_window
 
 
 @PreTrainedConfig.register_subclass("ilbit")
@@ -14,8 +14,10 @@ class ILBiTConfig(BilateralPolicyConfig):
 
     Input: the last `n_obs_steps` follower states [θ(8) rad, ω(8) rad/s, τ̂(8) Nm], `frame_stride` frames apart,
     each with its time since the episode's start (s) when `time_input` (see policies/common.py).
-    Output: the leader's action `frame_stride` frames (one decision) ahead: the trajectory [θ, ω, τ̂] or the EP
-    action [θ_eq (rad), K_eq (Nm/rad)]; its size comes from the dataset's `action` feature.
+    Output: the leader's actions for the next `chunk_size` decisions (`frame_stride` frames apart, the first one
+    decision ahead): the trajectory [θ, ω, τ̂] or the EP action [θ_eq (rad), K_eq (Nm/rad)]; its size comes from the
+    dataset's `action` feature. ILBiT itself predicts one step (chunk_size = n_action_steps = 1); chunks are ours,
+    for the closed loop (policies/common.py).
 
     The original's sizes are not published (background notes §2), so these are ours. They are small on purpose:
     the datasets are ~10 demonstrations (~75,000 frames at 500 Hz, the paper), 24 inputs, and a decision must take
@@ -51,4 +53,4 @@ class ILBiTConfig(BilateralPolicyConfig):
 
     @property
     def action_delta_indices(self) -> list[int]:
-        return [self.frame_stride]
+        return chunk_targets([0], self.frame_stride, self.chunk_size)

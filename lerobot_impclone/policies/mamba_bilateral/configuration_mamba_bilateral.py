@@ -4,7 +4,7 @@ from dataclasses import dataclass, field
 
 from lerobot.configs import PreTrainedConfig
 
-from ..common import BilateralPolicyConfig, strided_window
+from ..common import BilateralPolicyConfig, chunk_targets, strided_window
 
 
 @PreTrainedConfig.register_subclass("mamba_bilateral")
@@ -15,12 +15,13 @@ class MambaBilateralConfig(BilateralPolicyConfig):
 
     Reading of "one input and three output linear layers (n_i=1, n=3, n_o=1)": n_i = 1 linear input layer
     (24 + 1 time channel -> d_model), n = 3 linear layers in the output head (d_model -> d_model -> d_model -> A,
-    SiLU between), n_o = 1 output, the next action. The Mamba block (Gu & Dao 2023) sits between them with a
+    SiLU between), n_o = 1 output, the next action (here a chunk of them). The Mamba block (Gu & Dao 2023) sits between them with a
     pre-norm residual.
 
-    The model is causal: trained on windows of `sequence_length` decisions with a target at every step (the
-    leader's action one decision ahead), run at inference one decision at a time with its SSM state and conv
-    buffer carried across `select_action` calls (the recurrent form of the same computation).
+    The model is causal: trained on windows of `sequence_length` decisions with a target chunk at every step (the
+    leader's actions for the next `chunk_size` decisions; the paper's Mamba predicts one, chunk_size = 1), run at
+    inference one decision at a time with its SSM state and conv buffer carried across `select_action` calls (the
+    recurrent form of the same computation), executing `n_action_steps` of a chunk before using the next.
 
     Args:
         sequence_length: decisions per training window (64 x 10 ms = 0.64 s, twice the slowest mode's time
@@ -58,4 +59,4 @@ class MambaBilateralConfig(BilateralPolicyConfig):
 
     @property
     def action_delta_indices(self) -> list[int]:
-        return [i + self.frame_stride for i in self.observation_delta_indices]
+        return chunk_targets(self.observation_delta_indices, self.frame_stride, self.chunk_size)

@@ -14,7 +14,7 @@ from lerobot.policies.pretrained import PreTrainedPolicy
 from lerobot.utils.constants import OBS_STATE
 from torch import Tensor, nn
 
-from ..common import NextActionRegressionMixin, with_time
+from ..common import ActionChunkMixin, with_time
 from .configuration_mamba_bilateral import MambaBilateralConfig
 
 DT_LIMIT = 10.0  # decisions: upper clamp on Δ, which bounds the scan's exponents below
@@ -109,24 +109,26 @@ class MambaBilateralNet(nn.Module):
             nn.SiLU(),
             nn.Linear(config.d_model, config.d_model),
             nn.SiLU(),
-            nn.Linear(config.d_model, action_dim),
+            nn.Linear(config.d_model, config.chunk_size * action_dim),
         )
+        self.chunk_shape = (config.chunk_size, action_dim)
 
     def forward(self, states: Tensor, times: Tensor | None) -> Tensor:
-        """(B, L, state_dim) states and (B, L) times s (or None) -> (B, L, action_dim)."""
+        """(B, L, state_dim) states and (B, L) times s (or None) -> (B, L, chunk_size, action_dim)."""
         u = self.input_proj(with_time(states, times))
-        return self.head(self.dropout(u + self.block(self.norm(u))))
+        return self.head(self.dropout(u + self.block(self.norm(u)))).unflatten(-1, self.chunk_shape)
 
     def step(
         self, state: Tensor, time: Tensor | None, memory: tuple[Tensor, Tensor] | None
     ) -> tuple[Tensor, tuple[Tensor, Tensor]]:
-        """(B, state_dim) state and (B,) time s (or None) -> (B, action_dim), carrying the block's memory."""
+        """(B, state_dim) state and (B,) time s (or None) -> (B, chunk_size, action_dim), carrying the block's
+        memory."""
         u = self.input_proj(with_time(state, time))
         mixed, memory = self.block.step(self.norm(u), memory)
-        return self.head(self.dropout(u + mixed)), memory
+        return self.head(self.dropout(u + mixed)).unflatten(-1, self.chunk_shape), memory
 
 
-class MambaBilateralPolicy(NextActionRegressionMixin, PreTrainedPolicy):
+class MambaBilateralPolicy(ActionChunkMixin, PreTrainedPolicy):
     config_class = MambaBilateralConfig
     name = "mamba_bilateral"
 
@@ -138,23 +140,23 @@ class MambaBilateralPolicy(NextActionRegressionMixin, PreTrainedPolicy):
         self.reset()
 
     def reset(self) -> None:
-        """Clear the SSM state and conv buffer and restart the decision clock (start of an episode)."""
+        """Clear the SSM state, conv buffer and queued actions; restart the decision clock (start of an episode)."""
         self._memory: tuple[Tensor, Tensor] | None = None
-        self._decision = 0
+        self.reset_queue()
 
     @torch.no_grad()
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
-        """(B, L, A): the next action after every step of a window (B, L, 24) ending at batch["timestamp"] (B,) s
-        (needed with time_input), from a zero state."""
+        """(B, chunk_size, A): the chunk after the last step of a window (B, L, 24) ending at batch["timestamp"]
+        (B,) s (needed with time_input), run from a zero state."""
         self.eval()
-        return self.model(batch[OBS_STATE], self.window_times(batch))
+        return self.model(batch[OBS_STATE], self.window_times(batch))[:, -1]
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
-        """(B, A) from one observation (B, 24), advancing the recurrent state and the clock by one decision."""
+        """(B, A) from one observation (B, 24): advances the recurrent state by one decision (every call, so the
+        memory sees every observation) and returns the next queued action, refilled from this step's chunk."""
         self.eval()
         state = batch[OBS_STATE]
         time = self.decision_time(len(state)) if self.config.time_input else None
-        action, self._memory = self.model.step(state, time, self._memory)
-        self._decision += 1
-        return action
+        chunk, self._memory = self.model.step(state, time, self._memory)
+        return self.next_action(lambda: chunk)
