@@ -3,7 +3,9 @@
     python scripts/bench_policy.py [--calls 2000] [--train-steps 30] [--batch-size 64]
 
 Latency: one `select_action` (one decision, batch 1, the model alone, normalised input) after warm-up, median
-and p95, with torch's default thread count and with one thread. The target is ≤ 2 ms, the control period.
+and p95 over all decisions, and the median and maximum over the decisions that predict a new action chunk (one in
+`n_action_steps` for ILBiT, which only pops its queue in between; Mamba runs its recurrent step every decision),
+with torch's default thread count and with one thread. The target is ≤ 2 ms, the control period.
 Throughput: training samples/s of forward + backward + AdamW step on random normalised batches (the model alone,
 no data loading), where a sample is one training window (ILBiT: 1 target; Mamba: `sequence_length` targets).
 """
@@ -29,18 +31,24 @@ def build(config_cls):
     return get_policy_class(config.type)(config)
 
 
-def latency_ms(policy, calls: int) -> tuple[float, float]:
+def latency_ms(policy, calls: int) -> tuple[float, float, float, float]:
+    """(median, p95) over all decisions and (median, max) over the chunk-predicting ones, ms."""
     policy.eval()
     policy.reset()
     obs = {OBS_STATE: torch.randn(1, STATE_DIM)}
-    times = []
+    times, refills = [], []
     with torch.inference_mode():
         for i in range(calls + 200):
+            refill = not policy._queue
             start = time.perf_counter()
             policy.select_action(obs)
             if i >= 200:  # warm-up
                 times.append(time.perf_counter() - start)
-    return float(np.median(times) * 1e3), float(np.percentile(times, 95) * 1e3)
+                if refill:
+                    refills.append(times[-1])
+    ms = 1e3
+    return (float(np.median(times) * ms), float(np.percentile(times, 95) * ms), float(np.median(refills) * ms),
+            float(np.max(refills) * ms))
 
 
 def train_samples_per_s(policy, steps: int, batch_size: int) -> float:
@@ -73,17 +81,19 @@ def main() -> None:
 
     default_threads = torch.get_num_threads()
     print(f"torch {torch.__version__}, default threads {default_threads}")
-    print("| policy | params | threads | decision median (ms) | decision p95 (ms) | train samples/s |")
-    print("|---|---|---|---|---|---|")
+    print("| policy | params | threads | decision median (ms) | decision p95 (ms) | chunk decision median / max (ms) "
+          "| train samples/s |")
+    print("|---|---|---|---|---|---|---|")
     for config_cls in (ILBiTConfig, MambaBilateralConfig):
         torch.manual_seed(0)
         policy = build(config_cls)
         n_params = sum(p.numel() for p in policy.parameters())
         for threads in (default_threads, 1):
             torch.set_num_threads(threads)
-            median, p95 = latency_ms(policy, args.calls)
+            median, p95, refill, worst = latency_ms(policy, args.calls)
             throughput = train_samples_per_s(policy, args.train_steps, args.batch_size)
-            print(f"| {policy.name} | {n_params} | {threads} | {median:.3f} | {p95:.3f} | {throughput:.0f} |")
+            print(f"| {policy.name} | {n_params} | {threads} | {median:.3f} | {p95:.3f} | {refill:.3f} / {worst:.3f} "
+                  f"| {throughput:.0f} |")
         torch.set_num_threads(default_threads)
 
 

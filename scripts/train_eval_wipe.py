@@ -9,9 +9,12 @@
    `--action-spaces`, from `configs/<backbone>_<space>.json`: trajectory baselines on the demonstrations, EP
    policies on the EP dataset. Per-backbone batch sizes (`--batch-size-ilbit`, `--batch-size-mamba`) because one
    Mamba sample is a window of `sequence_length` targets and one ILBiT sample is one target.
-4. Motion Copy of demonstration 0 in both action spaces (the replay baselines), saved like a trained policy.
-5. `impclone-eval` of every policy at every `--offsets` board offset (m), episodes as long as the demonstrations.
-6. `results.csv`, `results.md` (F_avg and success per offset beside the demonstrations' F_avg; DTW-RMSE of the
+4. `--dagger-rounds` DAgger rounds for every EP policy: `impclone-dagger` rolls the last checkpoint out in closed
+   loop from the demos' starts, labels each rollout with its demo's EP (the operator's plan is time-indexed) and
+   aggregates, then `lerobot-train` trains a fresh policy on the aggregate (`<backbone>_ep_dagger<r>`).
+5. Motion Copy of demonstration 0 in both action spaces (the replay baselines), saved like a trained policy.
+6. `impclone-eval` of every policy at every `--offsets` board offset (m), episodes as long as the demonstrations.
+7. `results.csv`, `results.md` (F_avg and success per offset beside the demonstrations' F_avg; DTW-RMSE of the
    follower torque), `f_avg_vs_offset.png` under `--out`.
 
 The demonstrations' F_avg uses the env's definition (mean normal force from the first to the last contact above
@@ -52,6 +55,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--batch-size-mamba", type=int, default=8, help="Mamba windows per batch (64 targets each)")
     p.add_argument("--num-workers", type=int, default=2, help="lerobot-train data loader workers")
     p.add_argument("--offsets", type=float, nargs="+", default=[-0.06, 0.0, 0.06], help="board offsets, m")
+    p.add_argument("--dagger-rounds", type=int, default=1, help="DAgger rounds for the EP policies (0: none)")
     p.add_argument("--policies", nargs="+", default=list(CONFIGS), choices=list(CONFIGS))
     p.add_argument("--action-spaces", nargs="+", default=["trajectory", "ep"], choices=["trajectory", "ep"])
     p.add_argument("--seed", type=int, default=0, help="demo seeds seed..seed+episodes-1; training seed")
@@ -59,6 +63,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     args = p.parse_args(argv)
     if args.small:
         args.episodes, args.duration, args.steps_ilbit, args.steps_mamba, args.offsets = 2, 6.0, 200, 100, [0.0]
+        args.dagger_rounds = min(args.dagger_rounds, 1)
     return args
 
 
@@ -86,9 +91,10 @@ def record_and_annotate(args: argparse.Namespace) -> tuple[Path, Path]:
     return demos, ep
 
 
-def train(args: argparse.Namespace, policy: str, space: str, dataset: Path) -> Path:
-    """lerobot-train one (backbone, action space); returns its last checkpoint's pretrained_model folder."""
-    out = args.out / "train" / f"{policy}_{space}"
+def train(args: argparse.Namespace, policy: str, space: str, dataset: Path, name: str | None = None) -> Path:
+    """lerobot-train one (backbone, action space) on `dataset` into train/`name` (default `<policy>_<space>`);
+    returns its last checkpoint's pretrained_model folder."""
+    out = args.out / "train" / (name or f"{policy}_{space}")
     steps, batch = (args.steps_ilbit, args.batch_size_ilbit) if policy == "ilbit" else (args.steps_mamba,
                                                                                          args.batch_size_mamba)
     checkpoint = out / "checkpoints" / "last" / "pretrained_model"
@@ -100,6 +106,21 @@ def train(args: argparse.Namespace, policy: str, space: str, dataset: Path) -> P
          f"--log_freq={max(1, steps // 10)}", f"--seed={args.seed}", f"--output_dir={out}"],
         checkpoint / "model.safetensors", force=False)
     return checkpoint
+
+
+def dagger(args: argparse.Namespace, policy: str, checkpoint: Path, dataset: Path) -> dict[str, Path]:
+    """`--dagger-rounds` rounds of impclone-dagger + lerobot-train from an EP checkpoint trained on `dataset`;
+    returns {f"{policy}_ep_dagger{r}": checkpoint}."""
+    out = {}
+    for r in range(1, args.dagger_rounds + 1):
+        aggregate = args.out / "data" / f"wipe_demos_ep_{policy}_dagger{r}"
+        run([str(BIN / "impclone-dagger"), "--policy-path", str(checkpoint), "--src-repo-id", f"local/{dataset.name}",
+             "--src-root", str(dataset), "--dst-repo-id", f"local/{aggregate.name}", "--dst-root", str(aggregate),
+             "--seed", str(100 * r), "--overwrite", "--no-progress"], aggregate / "meta" / "info.json", args.force)
+        name = f"{policy}_ep_dagger{r}"
+        checkpoint, dataset = train(args, policy, "ep", aggregate, name), aggregate
+        out[name] = checkpoint
+    return out
 
 
 def motion_copy(args: argparse.Namespace, space: str, dataset: Path) -> Path:
@@ -174,7 +195,8 @@ def plot(path: Path, rows: list[dict], names: list[str], offsets: list[float], d
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for i, name in enumerate(names):
         f = [next(r["f_avg_N"] for r in rows if r["policy"] == name and r["board_offset_m"] == o) for o in offsets]
-        ax.plot([o * 100 for o in offsets], f, "o-" if name.endswith("_ep") else "s--", color=f"C{i}", label=name)
+        style = "s--" if name.endswith("_trajectory") else "o-"
+        ax.plot([o * 100 for o in offsets], f, style, color=f"C{i}", label=name)
     ax.axhline(demo, color="k", ls=":", lw=1, label="demonstrations (0 cm)")
     ax.set_xlabel("board offset [cm]")
     ax.set_ylabel("F_avg [N]")
@@ -194,6 +216,8 @@ def main(argv: list[str] | None = None) -> None:
     for policy in args.policies:
         for space in args.action_spaces:
             checkpoints[f"{policy}_{space}"] = train(args, policy, space, datasets[space])
+        if "ep" in args.action_spaces:
+            checkpoints.update(dagger(args, policy, checkpoints[f"{policy}_ep"], ep))
     rows = []
     for name, checkpoint in checkpoints.items():
         for r in evaluate(args, name, checkpoint, demos):

@@ -6,13 +6,12 @@ the next `chunk_size` decisions, either the trajectory [θ, ω, τ̂] (24-D) or 
 and execute the first `n_action_steps` of each chunk before deciding again (chunk_size = n_action_steps = 1 is
 next-action imitation, as ILBiT and the paper do).
 
-Action chunks (defaults 50 decisions predicted, 25 executed = 0.5 s / 0.25 s). Next-action imitation of the EP
-action collapses in closed loop: θ_eq one decision ahead is almost a function of the follower's current state, and
-the start of each push shows in the data only through the follower's reaction to it (τ̂, the light gripper's
-velocity), so the learned policy waits for a reaction only its own push could cause and holds the arm at home
-(docs/policies.md records what was tried). A chunk must say where θ_eq goes over the next 0.5 s, which the current
-state does not give away, and executing a quarter second of it open loop makes the push happen; the EP action's
-impedance absorbs the contact in between, as Motion Copy of the whole episode shows.
+Action chunks (defaults 50 decisions predicted, 25 executed = 0.5 s / 0.25 s, as ACT's chunk_size /
+n_action_steps). They do not by themselves make EP policies work in closed loop: trained on the demonstrations
+alone, both backbones wait at home with or without chunks, because the start of each push shows in the follower
+state only through the follower's reaction to it (docs/policies.md). What does is DAgger with the operator's
+time-indexed EP as the labeller (`lerobot_impclone.dagger`); with it, chunks and single steps both keep contact,
+and chunks execute a smoother, committed push between decisions.
 
 Time input (`time_input`, default on). Each demonstration starts at rest: for its first ~0.6 s the operator's
 equilibrium point moves away from home while static friction still holds both arms, and the only trace of that in
