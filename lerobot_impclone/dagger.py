@@ -37,7 +37,6 @@ import numpy as np
 from lerobot_impclone.constants import ACTION, EP_ACTION_NAMES, N_JOINTS, OBS_STATE
 
 DAGGER_META_FILE = "meta/impclone_dagger.json"
-TASK = "wipe the board"
 
 
 def rollout_states(policy, pre, post, sim, seed: int, n_frames: int) -> np.ndarray:
@@ -123,12 +122,13 @@ def aggregate_dataset(
 
     features = {key: {k: src.meta.features[key][k] for k in ("dtype", "shape", "names")} for key in (OBS_STATE, ACTION)}
     episodes = [(s, a) for s, a in zip(states, actions, strict=True)] + [(s, actions[e]) for e, _, s in rollouts]
+    task = str(src.meta.tasks.index[0])  # the demonstrations' one task string
     with staged_dir(dst_root, overwrite) as tmp_root:
         dataset = LeRobotDataset.create(dst_repo_id, src.meta.fps, features=features, root=tmp_root,
                                         robot_type=src.meta.robot_type or ROBOT_TYPE, use_videos=False)
         for index, (s, a) in enumerate(episodes):
             cols = {OBS_STATE: s.astype(np.float32), ACTION: a.astype(np.float32)}
-            dataset.save_episode(episode_data=episode_buffer(cols, index, TASK))
+            dataset.save_episode(episode_data=episode_buffer(cols, index, task))
         dataset.finalize()
         meta = {
             "source": {"repo_id": src_repo_id, "root": str(src.root), "episodes": len(states)},

@@ -56,6 +56,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--num-workers", type=int, default=2, help="lerobot-train data loader workers")
     p.add_argument("--offsets", type=float, nargs="+", default=[-0.06, 0.0, 0.06], help="board offsets, m")
     p.add_argument("--dagger-rounds", type=int, default=1, help="DAgger rounds for the EP policies (0: none)")
+    p.add_argument("--train-args", action="append", default=[], metavar="ARG",
+                   help="extra lerobot-train arguments for every training, e.g. --train-args=--policy.chunk_size=1 "
+                        "--train-args=--policy.n_action_steps=1")
     p.add_argument("--policies", nargs="+", default=list(CONFIGS), choices=list(CONFIGS))
     p.add_argument("--action-spaces", nargs="+", default=["trajectory", "ep"], choices=["trajectory", "ep"])
     p.add_argument("--seed", type=int, default=0, help="demo seeds seed..seed+episodes-1; training seed")
@@ -103,7 +106,7 @@ def train(args: argparse.Namespace, policy: str, space: str, dataset: Path, name
     run([str(BIN / "lerobot-train"), f"--config_path={REPO / 'configs' / f'{CONFIGS[policy]}_{space}.json'}",
          f"--dataset.repo_id=local/{dataset.name}", f"--dataset.root={dataset}", f"--steps={steps}",
          f"--batch_size={batch}", f"--num_workers={args.num_workers}", f"--save_freq={steps}",
-         f"--log_freq={max(1, steps // 10)}", f"--seed={args.seed}", f"--output_dir={out}"],
+         f"--log_freq={max(1, steps // 10)}", f"--seed={args.seed}", f"--output_dir={out}", *args.train_args],
         checkpoint / "model.safetensors", force=False)
     return checkpoint
 
