@@ -55,7 +55,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--batch-size-mamba", type=int, default=8, help="Mamba windows per batch (64 targets each)")
     p.add_argument("--num-workers", type=int, default=2, help="lerobot-train data loader workers")
     p.add_argument("--offsets", type=float, nargs="+", default=[-0.06, 0.0, 0.06], help="board offsets, m")
-    p.add_argument("--dagger-rounds", type=int, default=1, help="DAgger rounds for the EP policies (0: none)")
+    p.add_argument("--dagger-rounds", type=int, default=2, help="DAgger rounds for the EP policies (0: none)")
     p.add_argument("--train-args", action="append", default=[], metavar="ARG",
                    help="extra lerobot-train arguments for every training, e.g. --train-args=--policy.chunk_size=1 "
                         "--train-args=--policy.n_action_steps=1")
