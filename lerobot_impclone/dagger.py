@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lerobot_impclone.constants import ACTION, EP_ACTION_NAMES, N_JOINTS, OBS_STATE
+from lerobot_impclone.constants import ACTION, EP_ACTION_NAMES, FPS, N_JOINTS, OBS_STATE
 
 DAGGER_META_FILE = "meta/impclone_dagger.json"
 
@@ -106,8 +106,12 @@ def aggregate_dataset(
 
     if rollouts_per_episode < 1:
         raise ValueError(f"rollouts_per_episode must be >= 1, got {rollouts_per_episode}")
+    if Path(dst_root).exists() and not overwrite:  # before minutes of rollouts, not after
+        raise FileExistsError(f"{dst_root} already exists; pass overwrite=True (CLI: --overwrite) to replace it")
     src = LeRobotDataset(src_repo_id, root=src_root)
     _check_ep_action(src.meta.features, src_repo_id)
+    if src.meta.fps != FPS:
+        raise ValueError(f"{src_repo_id} is at {src.meta.fps} fps; rollouts are recorded at the control rate, {FPS} fps")
     policy, pre, post = load_policy(policy_path)
     if policy.config.output_features[ACTION].shape != src.meta.features[ACTION]["shape"]:
         raise ValueError(f"policy at {policy_path} outputs {policy.config.output_features[ACTION].shape}, "
@@ -124,7 +128,7 @@ def aggregate_dataset(
     episodes = [(s, a) for s, a in zip(states, actions, strict=True)] + [(s, actions[e]) for e, _, s in rollouts]
     task = str(src.meta.tasks.index[0])  # the demonstrations' one task string
     with staged_dir(dst_root, overwrite) as tmp_root:
-        dataset = LeRobotDataset.create(dst_repo_id, src.meta.fps, features=features, root=tmp_root,
+        dataset = LeRobotDataset.create(dst_repo_id, FPS, features=features, root=tmp_root,
                                         robot_type=src.meta.robot_type or ROBOT_TYPE, use_videos=False)
         for index, (s, a) in enumerate(episodes):
             cols = {OBS_STATE: s.astype(np.float32), ACTION: a.astype(np.float32)}

@@ -7,7 +7,8 @@ and p95 over all decisions, and the median and maximum over the decisions that p
 `n_action_steps` for ILBiT, which only pops its queue in between; Mamba runs its recurrent step every decision),
 with torch's default thread count and with one thread. The target is ≤ 2 ms, the control period.
 Throughput: training samples/s of forward + backward + AdamW step on random normalised batches (the model alone,
-no data loading), where a sample is one training window (ILBiT: 1 target; Mamba: `sequence_length` targets).
+no data loading), where a sample is one training window (ILBiT: one chunk of `chunk_size` targets; Mamba: a chunk
+at each of its `sequence_length` steps).
 """
 
 import argparse

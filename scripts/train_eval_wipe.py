@@ -8,7 +8,8 @@
 3. `lerobot-train` (subprocess, plugin found by discovery) for every backbone in `--policies` and action space in
    `--action-spaces`, from `configs/<backbone>_<space>.json`: trajectory baselines on the demonstrations, EP
    policies on the EP dataset. Per-backbone batch sizes (`--batch-size-ilbit`, `--batch-size-mamba`) because one
-   Mamba sample is a window of `sequence_length` targets and one ILBiT sample is one target.
+   Mamba sample is a window with a target chunk at each of its `sequence_length` steps and one ILBiT sample is
+   one chunk.
 4. `--dagger-rounds` DAgger rounds for every EP policy: `impclone-dagger` rolls the last checkpoint out in closed
    loop from the demos' starts, labels each rollout with its demo's EP (the operator's plan is time-indexed) and
    aggregates, then `lerobot-train` trains a fresh policy on the aggregate (`<backbone>_ep_dagger<r>`).
@@ -51,14 +52,15 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--episodes", type=int, default=6, help="demonstrations")
     p.add_argument("--steps-ilbit", type=int, default=1500, help="lerobot-train optimizer steps, ILBiT")
     p.add_argument("--steps-mamba", type=int, default=1000, help="lerobot-train optimizer steps, Mamba")
-    p.add_argument("--batch-size-ilbit", type=int, default=32, help="ILBiT windows per batch (1 target each)")
-    p.add_argument("--batch-size-mamba", type=int, default=8, help="Mamba windows per batch (64 targets each)")
+    p.add_argument("--batch-size-ilbit", type=int, default=32, help="ILBiT windows per batch (one chunk each)")
+    p.add_argument("--batch-size-mamba", type=int, default=8, help="Mamba windows per batch (a chunk at each of 64 steps)")
     p.add_argument("--num-workers", type=int, default=2, help="lerobot-train data loader workers")
     p.add_argument("--offsets", type=float, nargs="+", default=[-0.06, 0.0, 0.06], help="board offsets, m")
     p.add_argument("--dagger-rounds", type=int, default=2, help="DAgger rounds for the EP policies (0: none)")
     p.add_argument("--train-args", action="append", default=[], metavar="ARG",
                    help="extra lerobot-train arguments for every training, e.g. --train-args=--policy.chunk_size=1 "
-                        "--train-args=--policy.n_action_steps=1")
+                        "--train-args=--policy.n_action_steps=1 (trainings whose checkpoint exists are skipped: "
+                        "use a fresh --out or --force)")
     p.add_argument("--policies", nargs="+", default=list(CONFIGS), choices=list(CONFIGS))
     p.add_argument("--action-spaces", nargs="+", default=["trajectory", "ep"], choices=["trajectory", "ep"])
     p.add_argument("--seed", type=int, default=0, help="demo seeds seed..seed+episodes-1; training seed")

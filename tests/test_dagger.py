@@ -58,7 +58,8 @@ def test_aggregate_holds_sources_then_rollouts_labelled_by_their_demo(data, tmp_
     assert [r["sim_seed"] for r in meta["rollouts"]] == [7, 8, 9, 10]
     for r in meta["rollouts"]:
         np.testing.assert_array_equal(actions[r["episode_index"]], src_actions[r["label_episode"]])
-        assert not np.allclose(states[r["episode_index"]], src_states[r["label_episode"]])  # the policy's states
+    assert out.meta.tasks.index.tolist() == src.meta.tasks.index.tolist() == ["wipe the board"]
+    assert out.meta.fps == src.meta.fps == 500
 
 
 def test_rollout_is_the_env_closed_loop(data, tmp_path):

@@ -92,6 +92,44 @@ def test_loss_falls(policy_type, action_space, datasets):
     assert mean_loss(policy, fixed) < 0.5 * before
 
 
+class _ZeroChunks(torch.nn.Module):
+    """Stands in for a model: zero chunks (B, T, H, A), so the loss is the mean of target² over the counted terms."""
+
+    def __init__(self, steps, chunk_size, action_dim):
+        super().__init__()
+        self.shape = (steps, chunk_size, action_dim)
+
+    def forward(self, states, times):
+        return states.new_zeros(len(states), *self.shape)
+
+
+@pytest.mark.parametrize("policy_type", ["ilbit", "mamba_bilateral"])
+def test_loss_counts_targets_inside_the_episode_from_real_steps_only(policy_type, datasets):
+    """At an episode's start (frame 200 = episode 1's first) and near an episode's end (frame 195 of 200), a
+    target counts iff the step it belongs to observes a frame of the episode and its own frame is in the episode,
+    recomputed here from frame arithmetic alone."""
+    policy, pre, _, windowed = build(policy_type, datasets["ep"])
+    cfg = policy.config
+    stride, chunk, n_frames = cfg.frame_stride, cfg.chunk_size, 200  # policy_data: 200 frames per episode
+    obs = cfg.observation_delta_indices
+    steps = len(obs) if policy_type == "mamba_bilateral" else 1
+    policy.model = _ZeroChunks(steps, chunk, 16)
+    for frame, local in ((200, 0), (195, 195)):
+        batch = pre(torch.utils.data.default_collate([windowed[frame]]))
+        targets = chunked(batch[ACTION], chunk)[0]  # (steps, H, 16)
+        terms = []
+        for i, offset in enumerate(obs[len(obs) - steps :]):
+            for j in range(chunk):
+                target_frame = local + offset + stride * (j + 1)
+                if 0 <= local + offset and target_frame < n_frames:
+                    terms.append(targets[i, j].pow(2).mean())
+        dropped = steps * chunk - len(terms)
+        # near the end some targets leave the episode; at the start only Mamba's early steps see padded frames
+        assert dropped > 0 if (local == 195 or steps > 1) else dropped == 0
+        loss, _ = policy.forward(batch)
+        torch.testing.assert_close(loss, torch.stack(terms).mean())
+
+
 @pytest.mark.parametrize("policy_type", ["ilbit", "mamba_bilateral"])
 def test_save_load_gives_identical_actions(policy_type, datasets, tmp_path):
     torch.manual_seed(0)

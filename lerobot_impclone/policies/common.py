@@ -262,6 +262,13 @@ class ActionChunkMixin:
         offsets = strided_window(batch[OBS_STATE].shape[1], self.config.frame_stride)
         return window_times(batch[TIMESTAMP].reshape(-1), offsets)
 
+    def check_window(self, batch: dict[str, Tensor]) -> None:
+        """`predict_action_chunk` takes an observation window (B, T, 24); single observations go to select_action."""
+        if batch[OBS_STATE].dim() != 3:
+            raise ValueError(f"{self.name}.predict_action_chunk expects a window batch['{OBS_STATE}'] of shape "
+                             f"(B, T, state_dim), got {tuple(batch[OBS_STATE].shape)}; use select_action for one "
+                             "observation per call")
+
     def decision_time(self, batch_size: int) -> Tensor:
         """(B,) time of the current decision, k · frame_stride · 2 ms, for `select_action` (k counts since reset)."""
         return torch.full((batch_size,), self._decision * self.config.frame_stride * CONTROL_DT)
@@ -284,14 +291,20 @@ class ActionChunkMixin:
         return self._queue.popleft()
 
     def forward(self, batch: dict[str, Tensor], reduction: str = "mean") -> tuple[Tensor, dict[str, float]]:
-        """Masked MSE (the paper's loss) over the non-padded action targets of every chunk."""
+        """Masked MSE (the paper's loss) over the action targets of every chunk. A target counts when its action
+        lies inside the episode (`action_is_pad`) and the step it belongs to (the last T entries of the observation
+        window) observes a real frame (`observation.state_is_pad`): LeRobot pads a window reaching before the
+        episode with its first frame, and an output step fed that repeated frame would be taught targets shifted
+        by the padding, a history `select_action` never produces."""
         prediction = self.model(batch[OBS_STATE], self.window_times(batch))  # (B, T, H, A)
         target = chunked(batch[ACTION], self.config.chunk_size)
-        err = (prediction - target).pow(2).mean(-1).flatten(1)  # (B, T·H)
+        err = (prediction - target).pow(2).mean(-1)  # (B, T, H)
+        valid = torch.ones_like(err, dtype=torch.bool)
         if "action_is_pad" in batch:
-            valid = (~chunked(batch["action_is_pad"], self.config.chunk_size)).flatten(1).to(err.dtype)
-        else:
-            valid = torch.ones_like(err)
+            valid &= ~chunked(batch["action_is_pad"], self.config.chunk_size)
+        if f"{OBS_STATE}_is_pad" in batch:
+            valid &= ~batch[f"{OBS_STATE}_is_pad"][:, -err.shape[1] :, None]
+        err, valid = err.flatten(1), valid.flatten(1).to(err.dtype)
         per_sample = (err * valid).sum(-1) / valid.sum(-1).clamp_min(1.0)
         loss = (err * valid).sum() / valid.sum().clamp_min(1.0)
         return (per_sample if reduction == "none" else loss), {"mse": loss.item()}

@@ -59,6 +59,7 @@ class ILBiTPolicy(ActionChunkMixin, PreTrainedPolicy):
         """(B, chunk_size, A) actions of the next decisions from a window batch[OBS_STATE] (B, n_obs_steps, 24)
         ending at batch["timestamp"] (B,) s (needed with time_input)."""
         self.eval()
+        self.check_window(batch)
         return self.model(batch[OBS_STATE], self.window_times(batch))[:, -1]
 
     @torch.no_grad()

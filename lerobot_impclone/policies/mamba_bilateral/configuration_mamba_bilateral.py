@@ -14,9 +14,9 @@ class MambaBilateralConfig(BilateralPolicyConfig):
     one Mamba block, SSM state size 4, A fixed to diag[−0.5, −0.2, −0.08, −0.032], dropout keep probability 0.75.
 
     Reading of "one input and three output linear layers (n_i=1, n=3, n_o=1)": n_i = 1 linear input layer
-    (24 + 1 time channel -> d_model), n = 3 linear layers in the output head (d_model -> d_model -> d_model -> A,
-    SiLU between), n_o = 1 output, the next action (here a chunk of them). The Mamba block (Gu & Dao 2023) sits between them with a
-    pre-norm residual.
+    (24 + 1 time channel -> d_model), n = 3 linear layers in the output head (d_model -> d_model -> d_model ->
+    chunk_size · A, SiLU between), n_o = 1 output, the next action (here a chunk of them). The Mamba block (Gu & Dao
+    2023) sits between them with a pre-norm residual.
 
     The model is causal: trained on windows of `sequence_length` decisions with a target chunk at every step (the
     leader's actions for the next `chunk_size` decisions; the paper's Mamba predicts one, chunk_size = 1), run at

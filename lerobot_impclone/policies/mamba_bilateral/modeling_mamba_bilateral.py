@@ -149,6 +149,7 @@ class MambaBilateralPolicy(ActionChunkMixin, PreTrainedPolicy):
         """(B, chunk_size, A): the chunk after the last step of a window (B, L, 24) ending at batch["timestamp"]
         (B,) s (needed with time_input), run from a zero state."""
         self.eval()
+        self.check_window(batch)
         return self.model(batch[OBS_STATE], self.window_times(batch))[:, -1]
 
     @torch.no_grad()
