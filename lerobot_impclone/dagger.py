@@ -154,11 +154,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--src-root", default=None, help="its local folder")
     p.add_argument("--dst-repo-id", required=True, help="repo id of the aggregated dataset to write")
     p.add_argument("--dst-root", required=True, help="folder to write it to")
-    p.add_argument("--rollouts-per-episode", type=int, default=1)
+    p.add_argument("--rollouts-per-episode", type=int, default=1, help="closed-loop rollouts per source episode")
     p.add_argument("--seed", type=int, default=100, help="sim seed of the first rollout (initial-pose noise)")
     p.add_argument("--board-offset", type=float, default=0.0, help="board height of the rollouts, m")
     p.add_argument("--overwrite", action="store_true", help="replace an existing --dst-root")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = p.parse_args(argv)
     try:
         ds = aggregate_dataset(args.policy_path, args.src_repo_id, args.src_root, args.dst_repo_id, args.dst_root,
