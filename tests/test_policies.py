@@ -99,7 +99,7 @@ class _ZeroChunks(torch.nn.Module):
         super().__init__()
         self.shape = (steps, chunk_size, action_dim)
 
-    def forward(self, states, times):
+    def forward(self, states, times, real=None):
         return states.new_zeros(len(states), *self.shape)
 
 
@@ -169,6 +169,29 @@ def test_mamba_recurrent_step_equals_parallel_scan():
     torch.testing.assert_close(policy.select_action({OBS_STATE: window[:, 0]}), parallel[:, 0, 0], rtol=1e-5, atol=1e-5)
     assert not any(name.endswith(".a") for name, _ in policy.named_parameters())  # A is fixed
     torch.testing.assert_close(policy.model.block.a[0], torch.tensor([-0.5, -0.2, -0.08, -0.032]))
+
+
+def test_mamba_padding_steps_leave_the_episode_start_state():
+    """A training window reaching before the episode (LeRobot repeats the first frame there, is_pad True) gives at
+    its real steps exactly what select_action gives from reset over those steps; unmasked, the prefix leaks in."""
+    torch.manual_seed(0)
+    cfg = MambaBilateralConfig(device="cpu", log_k_indices=[], sequence_length=12, chunk_size=3, n_action_steps=1)
+    cfg.input_features = {OBS_STATE: PolicyFeature(FeatureType.STATE, (24,))}
+    cfg.output_features = {ACTION: PolicyFeature(FeatureType.ACTION, (16,))}
+    policy = get_policy_class("mamba_bilateral")(cfg).eval()
+    n_pad, n_real = 5, 7
+    real = torch.randn(2, n_real, 24) * 2
+    window = torch.cat([real[:, :1].expand(-1, n_pad, -1), real], dim=1)  # (2, 12, 24) as LeRobot pads it
+    pad = torch.arange(12).expand(2, -1) < n_pad
+    end = torch.full((2,), (n_real - 1) * cfg.frame_stride * CONTROL_DT)  # s: the last step's time
+    batch = {OBS_STATE: window, "timestamp": end, f"{OBS_STATE}_is_pad": pad}
+    times = policy.window_times(batch)
+    masked = policy.model(window, times, **policy.model_kwargs(batch))[:, n_pad:, 0]  # first action of each chunk
+    policy.reset()
+    recurrent = torch.stack([policy.select_action({OBS_STATE: real[:, t]}) for t in range(n_real)], dim=1)
+    torch.testing.assert_close(masked, recurrent, rtol=1e-5, atol=1e-5)
+    torch.testing.assert_close(policy.predict_action_chunk(batch), policy.model(window, times, ~pad)[:, -1])
+    assert not torch.allclose(policy.model(window, times)[:, n_pad:, 0], recurrent, atol=1e-3)
 
 
 def test_log_k_processor_round_trip_and_positive_k(datasets):

@@ -262,6 +262,10 @@ class ActionChunkMixin:
         offsets = strided_window(batch[OBS_STATE].shape[1], self.config.frame_stride)
         return window_times(batch[TIMESTAMP].reshape(-1), offsets)
 
+    def model_kwargs(self, batch: dict[str, Tensor]) -> dict[str, Tensor]:
+        """Extra inputs of `self.model` in training, read from the batch (none by default)."""
+        return {}
+
     def check_window(self, batch: dict[str, Tensor]) -> None:
         """`predict_action_chunk` takes an observation window (B, T, 24); single observations go to select_action."""
         if batch[OBS_STATE].dim() != 3:
@@ -296,7 +300,7 @@ class ActionChunkMixin:
         window) observes a real frame (`observation.state_is_pad`): LeRobot pads a window reaching before the
         episode with its first frame, and an output step fed that repeated frame would be taught targets shifted
         by the padding, a history `select_action` never produces."""
-        prediction = self.model(batch[OBS_STATE], self.window_times(batch))  # (B, T, H, A)
+        prediction = self.model(batch[OBS_STATE], self.window_times(batch), **self.model_kwargs(batch))  # (B, T, H, A)
         target = chunked(batch[ACTION], self.config.chunk_size)
         err = (prediction - target).pow(2).mean(-1)  # (B, T, H)
         valid = torch.ones_like(err, dtype=torch.bool)

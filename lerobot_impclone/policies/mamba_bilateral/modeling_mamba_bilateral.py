@@ -70,10 +70,17 @@ class MambaBlock(nn.Module):
         dt, b, c = self.x_proj(x).split([self.dt_rank, self.d_state, self.d_state], dim=-1)
         return F.softplus(self.dt_proj(dt)).clamp_max(DT_LIMIT), b, c
 
-    def forward(self, u: Tensor) -> Tensor:
-        """(B, L, d_model) -> (B, L, d_model) over the whole window."""
+    def forward(self, u: Tensor, real: Tensor | None = None) -> Tensor:
+        """(B, L, d_model) -> (B, L, d_model) over the whole window. real (B, L) bool: False for padding steps
+        before an episode's start, which then feed zeros to the conv and nothing to the SSM state, so the real
+        steps see exactly the zero conv buffer and state that `step` starts an episode from."""
         x, z = self.in_proj(u).chunk(2, dim=-1)
+        keep = None if real is None else real[..., None].to(x.dtype)
+        if keep is not None:
+            x = x * keep
         x = F.silu(self.conv(x.transpose(1, 2))[..., : u.shape[1]].transpose(1, 2))
+        if keep is not None:
+            x = x * keep
         dt, b, c = self._selective_params(x)
         y = selective_scan(x, dt, self.a, b, c)
         return self.out_proj((y + self.d_skip * x) * F.silu(z))
@@ -113,10 +120,11 @@ class MambaBilateralNet(nn.Module):
         )
         self.chunk_shape = (config.chunk_size, action_dim)
 
-    def forward(self, states: Tensor, times: Tensor | None) -> Tensor:
-        """(B, L, state_dim) states and (B, L) times s (or None) -> (B, L, chunk_size, action_dim)."""
+    def forward(self, states: Tensor, times: Tensor | None, real: Tensor | None = None) -> Tensor:
+        """(B, L, state_dim) states and (B, L) times s (or None) -> (B, L, chunk_size, action_dim); real (B, L)
+        marks the steps inside the episode (MambaBlock.forward)."""
         u = self.input_proj(with_time(states, times))
-        return self.head(self.dropout(u + self.block(self.norm(u)))).unflatten(-1, self.chunk_shape)
+        return self.head(self.dropout(u + self.block(self.norm(u), real))).unflatten(-1, self.chunk_shape)
 
     def step(
         self, state: Tensor, time: Tensor | None, memory: tuple[Tensor, Tensor] | None
@@ -144,13 +152,18 @@ class MambaBilateralPolicy(ActionChunkMixin, PreTrainedPolicy):
         self._memory: tuple[Tensor, Tensor] | None = None
         self.reset_queue()
 
+    def model_kwargs(self, batch: dict[str, Tensor]) -> dict[str, Tensor]:
+        """The steps of the window inside the episode, from LeRobot's `observation.state_is_pad` when present."""
+        pad = batch.get(f"{OBS_STATE}_is_pad")
+        return {} if pad is None else {"real": ~pad}
+
     @torch.no_grad()
     def predict_action_chunk(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
         """(B, chunk_size, A): the chunk after the last step of a window (B, L, 24) ending at batch["timestamp"]
-        (B,) s (needed with time_input), run from a zero state."""
+        (B,) s (needed with time_input), run from a zero state (padding steps skipped, `model_kwargs`)."""
         self.eval()
         self.check_window(batch)
-        return self.model(batch[OBS_STATE], self.window_times(batch))[:, -1]
+        return self.model(batch[OBS_STATE], self.window_times(batch), **self.model_kwargs(batch))[:, -1]
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs) -> Tensor:
