@@ -99,7 +99,7 @@ def aggregate_dataset(
     from tqdm import tqdm
 
     from lerobot_impclone.datasets.columns import episode_arrays
-    from lerobot_impclone.datasets.demos import ROBOT_TYPE, episode_buffer
+    from lerobot_impclone.datasets.demos import ROBOT_TYPE, save_episodes
     from lerobot_impclone.datasets.staging import staged_dir
     from lerobot_impclone.evaluate import load_policy
     from lerobot_impclone.sim import BilateralSim, SimConfig
@@ -111,7 +111,9 @@ def aggregate_dataset(
     src = LeRobotDataset(src_repo_id, root=src_root)
     _check_ep_action(src.meta.features, src_repo_id)
     if src.meta.fps != FPS:
-        raise ValueError(f"{src_repo_id} is at {src.meta.fps} fps; rollouts are recorded at the control rate, {FPS} fps")
+        raise ValueError(
+            f"{src_repo_id} is at {src.meta.fps} fps; rollouts are recorded at the control rate, {FPS} fps"
+        )
     policy, pre, post = load_policy(policy_path)
     if policy.config.output_features[ACTION].shape != src.meta.features[ACTION]["shape"]:
         raise ValueError(f"policy at {policy_path} outputs {policy.config.output_features[ACTION].shape}, "
@@ -126,14 +128,10 @@ def aggregate_dataset(
 
     features = {key: {k: src.meta.features[key][k] for k in ("dtype", "shape", "names")} for key in (OBS_STATE, ACTION)}
     episodes = [(s, a) for s, a in zip(states, actions, strict=True)] + [(s, actions[e]) for e, _, s in rollouts]
+    columns = ({OBS_STATE: s.astype(np.float32), ACTION: a.astype(np.float32)} for s, a in episodes)
     task = str(src.meta.tasks.index[0])  # the demonstrations' one task string
     with staged_dir(dst_root, overwrite) as tmp_root:
-        dataset = LeRobotDataset.create(dst_repo_id, FPS, features=features, root=tmp_root,
-                                        robot_type=src.meta.robot_type or ROBOT_TYPE, use_videos=False)
-        for index, (s, a) in enumerate(episodes):
-            cols = {OBS_STATE: s.astype(np.float32), ACTION: a.astype(np.float32)}
-            dataset.save_episode(episode_data=episode_buffer(cols, index, task))
-        dataset.finalize()
+        save_episodes(columns, dst_repo_id, tmp_root, features, task, src.meta.robot_type or ROBOT_TYPE, progress)
         meta = {
             "source": {"repo_id": src_repo_id, "root": str(src.root), "episodes": len(states)},
             "policy_path": str(policy_path),

@@ -24,7 +24,7 @@ read it back with `load_sim_settings(dataset)`.
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
 import datasets
@@ -129,7 +129,7 @@ def write_demo_dataset(
     return dataset
 
 
-def episode_buffer(cols: dict[str, np.ndarray], episode_index: int, task: str) -> dict:
+def _episode_buffer(cols: dict[str, np.ndarray], episode_index: int, task: str) -> dict:
     """A whole episode in the form `save_episode(episode_data=...)` takes (what `add_frame` would have built frame
     by frame: 500 Hz episodes are long, and per-frame adds cost ~1 ms each). `index` and `task_index` are
     placeholders that `save_episode` overwrites."""
@@ -146,19 +146,31 @@ def episode_buffer(cols: dict[str, np.ndarray], episode_index: int, task: str) -
     }
 
 
-def _build(episodes, repo_id: str, root: Path, task: str, sim_settings: Mapping, features: dict) -> None:
-    dataset = LeRobotDataset.create(
-        repo_id, FPS, features=features, root=root, robot_type=ROBOT_TYPE, use_videos=False
-    )
+def save_episodes(
+    columns: Iterable[dict[str, np.ndarray]],
+    repo_id: str,
+    root: Path,
+    features: dict,
+    task: str,
+    robot_type: str = ROBOT_TYPE,
+    progress: bool = True,
+) -> None:
+    """Create a 500 Hz LeRobot dataset at `root` (a fresh folder, e.g. a `staged_dir`) from whole episodes, each
+    a dict of `features`' columns (T, dim), and finalise it. One progress bar counts episodes."""
+    dataset = LeRobotDataset.create(repo_id, FPS, features=features, root=root, robot_type=robot_type, use_videos=False)
     bars = datasets.is_progress_bar_enabled()
     datasets.disable_progress_bars()  # LeRobot maps every row through `datasets`; our bar counts episodes
     try:
-        for ep in tqdm(episodes, desc="writing episodes", unit="ep"):
-            dataset.save_episode(episode_data=episode_buffer(episode_columns(ep, features), dataset.meta.total_episodes, task))
+        for cols in tqdm(columns, desc="writing episodes", unit="ep", disable=not progress):
+            dataset.save_episode(episode_data=_episode_buffer(cols, dataset.meta.total_episodes, task))
     finally:
         dataset.finalize()
         if bars:
             datasets.enable_progress_bars()
+
+
+def _build(episodes, repo_id: str, root: Path, task: str, sim_settings: Mapping, features: dict) -> None:
+    save_episodes((episode_columns(ep, features) for ep in episodes), repo_id, root, features, task)
     (root / SIM_SETTINGS_FILE).write_text(json.dumps(dict(sim_settings), indent=2, sort_keys=True))
 
 
